@@ -1,0 +1,148 @@
+"""The ``symrotor`` command line.
+
+Every subcommand accepts ``--json`` and then prints exactly one JSON object on stdout
+(SI units; keys in ``docs/cli.md``) and nothing else there. Errors in the input print
+one line on stderr and exit with status 2; a solver that fails exits with status 3.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from typing import Callable
+
+import numpy as np
+
+from . import __version__
+from .blade import build_blade_model
+from .errors import ConvergenceError, InputError, SymrotorError
+from .io import Progress
+from .rotordata import load_rotor
+from .validation import Field, check_value
+
+EXIT_INPUT = 2
+EXIT_SOLVER = 3
+
+
+def _argument(name: str, value, spec: Field):
+    """Check a command-line value like a file field (source ``argument``)."""
+    return check_value("argument", name, value, spec)
+
+
+# -- modes ----------------------------------------------------------------------------
+def _modes_parser(sub) -> None:
+    p = sub.add_parser("modes", help="rotating natural frequencies of a blade in vacuum")
+    p.add_argument("rotor", help="rotor file (TOML)")
+    p.add_argument("--collective-deg", type=float, default=0.0,
+                   help="constant pitch about which to linearise, deg (default 0)")
+    p.add_argument("--omega", type=float, default=None, help="rotor speed, rad/s (default: the file's)")
+    p.add_argument("--blade", type=int, default=1, help="blade number, 1-based (default 1)")
+    p.add_argument("--plot", default=None, help="write a fan diagram (0..1.2 omega) to this PNG")
+
+
+def _run_modes(args, progress: Progress) -> dict:
+    from .modes import fan_diagram, natural_modes, steady_deflection
+
+    rotor = load_rotor(args.rotor)
+    theta_deg = _argument("--collective-deg", args.collective_deg, Field(float, "deg", -30, 30))
+    omega = rotor.omega if args.omega is None else _argument(
+        "--omega", args.omega, Field(float, "rad/s", 0.0, 10 * rotor.omega, low_open=True))
+    blade = _argument("--blade", args.blade, Field(int, "", 1, rotor.n_blades))
+    progress.stage(f"building the blade model ({rotor.discretisation.n_dof} coordinates)")
+    model = build_blade_model(rotor.discretisation)
+    p = rotor.parameters(blade - 1, omega=omega).vector()
+    theta = math.radians(theta_deg)
+    progress.stage("steady deflection and natural modes")
+    modes = natural_modes(model, p, theta)
+    tip = model.tip_deflection(steady_deflection(model, p, theta))
+    speed_ratio = omega / rotor.omega
+    out = {
+        "rotor": args.rotor,
+        "blade": blade,
+        "omega": omega,
+        "collective_deg": theta_deg,
+        "ordering": rotor.discretisation.ordering,
+        "steady_tip": {
+            "w_tip_over_R": tip["w_tip_over_R"],
+            "v_tip_over_R": tip["v_tip_over_R"],
+            "phi_tip_deg": math.degrees(tip["phi_tip"]),
+        },
+        "modes": [
+            {
+                "field": m.field,
+                "frequency_hz": m.frequency * rotor.omega / (2 * math.pi),
+                "frequency_per_rev": m.frequency / speed_ratio,
+                "shares": m.shares,
+            }
+            for m in modes
+        ],
+        "plot": None,
+    }
+    if args.plot:
+        from .plotting import fan_plot
+
+        progress.stage("fan diagram, 0 to 1.2 omega")
+        speeds = np.linspace(0.0, 1.2, 25) * speed_ratio
+        fan_plot(speeds, fan_diagram(model, p, theta, speeds), rotor.omega, args.plot,
+                 title=f"{args.rotor}: blade {blade}, collective {theta_deg:g} deg")
+        out["plot"] = args.plot
+    return out
+
+
+def _print_modes(out: dict) -> None:
+    print(f"{out['rotor']}  blade {out['blade']}  omega {out['omega']:.4g} rad/s  "
+          f"collective {out['collective_deg']:g} deg  ({out['ordering']})")
+    tip = out["steady_tip"]
+    print(f"steady tip: w/R {tip['w_tip_over_R']:+.3e}  v/R {tip['v_tip_over_R']:+.3e}  "
+          f"phi {tip['phi_tip_deg']:+.4f} deg")
+    print(f"{'mode':>4}  {'field':<8}{'per rev':>10}{'Hz':>10}")
+    for i, m in enumerate(out["modes"], 1):
+        print(f"{i:>4}  {m['field']:<8}{m['frequency_per_rev']:>10.4f}{m['frequency_hz']:>10.3f}")
+    if out["plot"]:
+        print(f"fan diagram written to {out['plot']}")
+
+
+COMMANDS: dict[str, tuple[Callable, Callable, Callable]] = {
+    "modes": (_modes_parser, _run_modes, _print_modes),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every subcommand."""
+    parser = argparse.ArgumentParser(prog="symrotor", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"symrotor {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+    for make, _, _ in COMMANDS.values():
+        make(sub)
+    for action in sub.choices.values():
+        action.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; return the exit status."""
+    args = build_parser().parse_args(argv)
+    _, run, show = COMMANDS[args.command]
+    try:
+        out = run(args, Progress(not args.json))
+    except InputError as exc:
+        print(f"symrotor: error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    except (ConvergenceError, SymrotorError) as exc:
+        print(f"symrotor: error: {exc}", file=sys.stderr)
+        return EXIT_SOLVER
+    try:
+        if args.json:
+            sys.stdout.write(json.dumps(out, allow_nan=False) + "\n")
+        else:
+            show(out)
+        sys.stdout.flush()
+    except BrokenPipeError:  # the reader went away (e.g. `| head`): not our error
+        sys.stderr.close()
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

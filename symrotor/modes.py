@@ -1,0 +1,163 @@
+"""Rotating natural frequencies of a blade in vacuum and fan (Campbell) diagrams.
+
+The blade is linearised about its steady deflected state at a constant collective (the
+propeller moment twists it even in vacuum): ``M dq'' + G dq' + K dq = 0`` with the exact
+CasADi Jacobians, and the frequencies are those of the first-order system.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .blade import BladeModel
+from .conventions import FIELDS
+from .errors import ConvergenceError
+from .parameters import PARAMETER_NAMES
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One natural mode of the rotating blade.
+
+    Attributes
+    ----------
+    field : str
+        Dominant field of the shape: ``"flap"``, ``"lag"`` or ``"torsion"`` (largest share of
+        the modal kinetic energy).
+    frequency : float
+        Frequency over ``Omega_ref`` (rad/s over rad/s).
+    decay : float
+        Real part of the eigenvalue over ``Omega_ref`` (negative = damped; 0 in vacuum).
+    shares : dict
+        Kinetic-energy share of each field, summing to 1.
+    """
+
+    field: str
+    frequency: float
+    decay: float
+    shares: dict
+
+
+def steady_deflection(
+    model: BladeModel, p: np.ndarray, theta: float, tol: float = 1e-12, max_iter: int = 30
+) -> np.ndarray:
+    """Steady deflection ``q`` with ``R(q, 0, 0; theta) = 0`` by Newton's method.
+
+    Parameters
+    ----------
+    model : BladeModel
+    p : numpy.ndarray
+        Blade parameter vector.
+    theta : float
+        Constant pitch, rad.
+    tol : float
+        Tolerance on the residual's infinity norm.
+    max_iter : int
+        Iteration cap.
+
+    Returns
+    -------
+    numpy.ndarray
+        Generalised coordinates of the steady state.
+
+    Raises
+    ------
+    ConvergenceError
+        If the residual is not below ``tol`` after ``max_iter`` iterations.
+    """
+    n = model.disc.n_dof
+    q = np.zeros(n)
+    zero = np.zeros(n)
+    pitch = [theta, 0.0, 0.0]
+    res = np.inf
+    for _ in range(max_iter):
+        r, k, _, _ = model.jacobians(q, zero, zero, pitch, 0.0, p)
+        r = np.asarray(r).ravel()
+        res = np.max(np.abs(r))
+        if res < tol:
+            return q
+        q = q - np.linalg.solve(np.asarray(k), r)
+    raise ConvergenceError(
+        f"steady deflection at pitch {np.degrees(theta):.3g} deg", res, f"{max_iter} Newton iterations"
+    )
+
+
+def linearise(model: BladeModel, p: np.ndarray, theta: float, q0: np.ndarray):
+    """Mass, gyroscopic and stiffness matrices about the steady state ``q0``.
+
+    Returns
+    -------
+    M, G, K : numpy.ndarray
+        ``dR/dq''``, ``dR/dq'`` and ``dR/dq`` (nondimensional).
+    """
+    n = model.disc.n_dof
+    zero = np.zeros(n)
+    _, k, g, m = model.jacobians(q0, zero, zero, [theta, 0.0, 0.0], 0.0, p)
+    return np.asarray(m), np.asarray(g), np.asarray(k)
+
+
+def _field_shares(model: BladeModel, mass: np.ndarray, shape: np.ndarray) -> dict:
+    """Share of the modal kinetic energy ``x^H M x`` carried by each field's block."""
+    sl = model.disc.slices()
+    parts = {}
+    for f in FIELDS:
+        xs = shape[sl[f]]
+        parts[f] = float(np.real(np.conj(xs) @ mass[sl[f], sl[f]] @ xs)) if xs.size else 0.0
+    total = sum(parts.values()) or 1.0
+    return {f: v / total for f, v in parts.items()}
+
+
+def natural_modes(model: BladeModel, p: np.ndarray, theta: float = 0.0) -> list[Mode]:
+    """Natural modes of the rotating blade in vacuum, sorted by frequency.
+
+    Parameters
+    ----------
+    model : BladeModel
+    p : numpy.ndarray
+        Blade parameter vector (its ``omega`` entry sets the rotor speed).
+    theta : float
+        Collective pitch, rad.
+
+    Returns
+    -------
+    list of Mode
+        One per generalised coordinate.
+    """
+    q0 = steady_deflection(model, p, theta)
+    mass, gyro, stiff = linearise(model, p, theta, q0)
+    n = model.disc.n_dof
+    a = np.block(
+        [[np.zeros((n, n)), np.eye(n)],
+         [-np.linalg.solve(mass, stiff), -np.linalg.solve(mass, gyro)]]
+    )
+    lam, vec = np.linalg.eig(a)
+    # Each oscillatory mode is a conjugate pair: keep Im > 0. A statically unstable mode
+    # gives a real pair +-a: keep +a (frequency 0, growth a).
+    tol = 1e-10 * max(1.0, np.max(np.abs(lam)))
+    real = [i for i in range(2 * n) if abs(lam[i].imag) <= tol]
+    keep = [i for i in range(2 * n) if lam[i].imag > tol]
+    keep += sorted(real, key=lambda i: -lam[i].real)[: len(real) // 2]
+    modes = []
+    for k in keep:
+        shares = _field_shares(model, mass, vec[:n, k])
+        modes.append(Mode(max(shares, key=shares.get), abs(lam[k].imag), lam[k].real, shares))
+    return sorted(modes, key=lambda m: m.frequency)
+
+
+def fan_diagram(model: BladeModel, p: np.ndarray, theta: float, speeds: np.ndarray) -> list[list[Mode]]:
+    """Natural modes at each rotor speed in ``speeds`` (over ``Omega_ref``).
+
+    Returns
+    -------
+    list of list of Mode
+        For each speed, its modes sorted by frequency (frequencies over ``Omega_ref``).
+    """
+    pvec = np.array(p, dtype=float)
+    i_omega = PARAMETER_NAMES.index("omega")
+    out = []
+    for s in speeds:
+        pvec[i_omega] = s
+        out.append(natural_modes(model, pvec, theta))
+    return out

@@ -1,0 +1,62 @@
+"""Figures: the fan (Campbell) diagram of a rotating blade."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .io import save_figure  # noqa: E402
+
+FIELD_COLOURS = {"flap": "tab:blue", "lag": "tab:green", "torsion": "tab:red"}
+
+
+def fan_plot(speeds: np.ndarray, modes: list, omega_ref: float, target: str | Path,
+             title: str = "", max_per_rev: int = 8) -> None:
+    """Draw a fan diagram: frequency against rotor speed with the 1..8/rev lines.
+
+    Parameters
+    ----------
+    speeds : numpy.ndarray
+        Rotor speed over ``omega_ref`` at each sample.
+    modes : list of list of Mode
+        From :func:`symrotor.modes.fan_diagram`.
+    omega_ref : float
+        Reference rotor speed, rad/s (the axes are in Hz).
+    target : str or Path
+        PNG file to write.
+    title : str
+        Figure title.
+    max_per_rev : int
+        Highest n/rev line drawn.
+    """
+    hz = omega_ref / (2 * np.pi)
+    freq = np.array([[m.frequency for m in row] for row in modes]) * hz
+    fig, ax = plt.subplots(figsize=(7, 5.5))
+    rpm_hz = speeds * hz
+    for n in range(1, max_per_rev + 1):
+        ax.plot(rpm_hz, n * rpm_hz, color="0.75", lw=0.8, zorder=1)
+        ax.annotate(f"{n}/rev", (rpm_hz[-1], n * rpm_hz[-1]), fontsize=7, color="0.45",
+                    xytext=(2, 0), textcoords="offset points", va="center")
+    ymax = 1.15 * max_per_rev * rpm_hz[-1]
+    for k in range(freq.shape[1]):
+        ax.plot(rpm_hz, freq[:, k], color="0.4", lw=0.8, zorder=2)
+        colours = [FIELD_COLOURS[row[k].field] for row in modes]
+        ax.scatter(rpm_hz, freq[:, k], c=colours, s=12, zorder=3)
+    for field, colour in FIELD_COLOURS.items():
+        ax.scatter([], [], c=colour, s=12, label=field)
+    ax.axvline(hz, color="k", ls="--", lw=0.8, label="operating speed")
+    ax.set_xlim(0, rpm_hz[-1] * 1.08)
+    ax.set_ylim(0, ymax)
+    ax.set_xlabel("rotor speed  Omega / 2 pi  [Hz]")
+    ax.set_ylabel("natural frequency  [Hz]")
+    ax.set_title(title or "Fan diagram (in vacuum)")
+    ax.legend(loc="upper left", fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    save_figure(fig, target, dpi=130)
+    plt.close(fig)

@@ -1,0 +1,364 @@
+"""Rotor input files: schema, validation, per-blade overrides and nondimensional parameters.
+
+A rotor file is TOML with the tables ``[rotor]``, ``[blade]``, ``[air]``, ``[model]``, an
+optional ``[reference]`` (published values the data must reproduce) and optional
+``[[overrides]]`` (per-blade changes for dissimilar rotors). The keys and their units are
+documented in ``docs/data.md``; every value is checked and a bad one raises
+:class:`symrotor.errors.InputError` naming the file, the field and the allowed range.
+
+Stiffness of each field is given either as the first non-rotating clamped-free frequency
+(per rev of ``rotor.omega``) or directly (``flap_stiffness`` etc. in N m^2); exactly one
+of the two. Frequencies are turned into stiffness with the mass of the blade they belong
+to: a mass override keeps the base blade's stiffness unless a frequency is also given.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields, replace
+from pathlib import Path
+
+from .blade import ORDERINGS, BladeDiscretisation
+from .errors import InputError
+from .parameters import BladeParameters
+from .shapes import clamped_free_root, torsion_root
+from .validation import Field, check_table, check_value, load_toml
+
+POS = dict(low=0.0, low_open=True)
+
+ROTOR_FIELDS = {
+    "n_blades": Field(int, "", 1, 12),
+    "radius": Field(float, "m", **POS),
+    "omega": Field(float, "rad/s", **POS),
+    "root_offset": Field(float, "m", 0.0),
+    "precone_deg": Field(float, "deg", -15.0, 15.0),
+}
+
+#: Physical blade properties (SI, or over R where named so).
+BLADE_FIELDS = {
+    "chord": Field(float, "m", **POS),
+    "mass_per_length": Field(float, "kg/m", **POS),
+    "km": Field(float, "(k_m/R)", 0.0, 0.5, low_open=True),
+    "km1": Field(float, "(k_m1/R)", 0.0, 0.5),
+    "lift_slope": Field(float, "1/rad", 0.0, 8.0, low_open=True),
+    "cd0": Field(float, "", 0.0, 0.5),
+    "structural_coupling": Field(float, "", 0.0, 1.0),
+    "flap_stiffness": Field(float, "N m^2", **POS, required=False),
+    "lag_stiffness": Field(float, "N m^2", **POS, required=False),
+    "torsion_stiffness": Field(float, "N m^2", **POS, required=False),
+}
+
+#: Alternative stiffness inputs: first non-rotating frequency per rev, by stiffness key.
+FREQUENCY_KEYS = {
+    "flap_stiffness": "flap_frequency_nonrotating",
+    "lag_stiffness": "lag_frequency_nonrotating",
+    "torsion_stiffness": "torsion_frequency_nonrotating",
+}
+FREQUENCY_FIELDS = {k: Field(float, "per rev", **POS, required=False) for k in FREQUENCY_KEYS.values()}
+
+AIR_FIELDS = {"density": Field(float, "kg/m^3", 0.0, 3.0, low_open=True)}
+
+MODEL_FIELDS = {
+    "flap_modes": Field(int, "", 0, 10),
+    "lag_modes": Field(int, "", 0, 10),
+    "torsion_modes": Field(int, "", 0, 10),
+    "ordering": Field(str, "", choices=ORDERINGS, required=False, default="full"),
+    "n_gauss": Field(int, "", 6, 64, required=False, default=16),
+}
+
+REFERENCE_FIELDS = {
+    "lock_number": Field(float, "", **POS, required=False),
+    "solidity": Field(float, "", **POS, required=False),
+}
+
+#: Relative mismatch allowed between ``[reference]`` values and those the data imply.
+REFERENCE_TOLERANCE = 0.005
+
+
+@dataclass(frozen=True)
+class BladeProperties:
+    """Physical properties of one blade, SI (``km``, ``km1`` over R).
+
+    Attributes
+    ----------
+    chord : float
+        m.
+    mass_per_length : float
+        kg/m.
+    flap_stiffness, lag_stiffness, torsion_stiffness : float
+        EI_flap, EI_lag, GJ in N m^2.
+    km, km1 : float
+        Polar mass radius of gyration and the one about the chord line, over R.
+    lift_slope : float
+        1/rad.
+    cd0 : float
+        Profile-drag coefficient.
+    structural_coupling : float
+        Hodges-Ormiston's R, 0..1.
+    pitch_offset : float
+        rad, added to the swash-plate pitch.
+    """
+
+    chord: float
+    mass_per_length: float
+    flap_stiffness: float
+    lag_stiffness: float
+    torsion_stiffness: float
+    km: float
+    km1: float
+    lift_slope: float
+    cd0: float
+    structural_coupling: float
+    pitch_offset: float = 0.0
+
+
+@dataclass(frozen=True)
+class RotorData:
+    """A validated rotor: geometry, blades (after overrides), air and discretisation.
+
+    Attributes
+    ----------
+    source : str
+        File it came from.
+    n_blades : int
+    radius : float
+        m.
+    omega : float
+        Reference rotor speed, rad/s.
+    root_offset : float
+        m.
+    precone : float
+        rad.
+    air_density : float
+        kg/m^3.
+    blades : tuple of BladeProperties
+        One per blade, blade 1 first.
+    base_blade : BladeProperties
+        The ``[blade]`` table's blade (the reference for nondimensional mass).
+    discretisation : BladeDiscretisation
+    """
+
+    source: str
+    n_blades: int
+    radius: float
+    omega: float
+    root_offset: float
+    precone: float
+    air_density: float
+    blades: tuple
+    base_blade: BladeProperties
+    discretisation: BladeDiscretisation
+
+    @property
+    def length(self) -> float:
+        """Flexible length ``R - e`` of a blade, m."""
+        return self.radius - self.root_offset
+
+    @property
+    def solidity(self) -> float:
+        """Rotor solidity ``N c / (pi R)`` of the base blade."""
+        return self.n_blades * self.base_blade.chord / (math.pi * self.radius)
+
+    def lock_number(self, blade: BladeProperties | None = None) -> float:
+        """Lock number ``rho a c R^4 / I_b`` with ``I_b`` the flap inertia about the hub."""
+        b = blade or self.base_blade
+        r, e = self.radius, self.root_offset
+        inertia = b.mass_per_length * (r**3 - e**3) / 3.0
+        return self.air_density * b.lift_slope * b.chord * r**4 / inertia
+
+    def parameters(self, index: int, omega: float | None = None) -> BladeParameters:
+        """Nondimensional parameter set of blade ``index`` (0-based).
+
+        Parameters
+        ----------
+        index : int
+            Blade number, 0-based.
+        omega : float, optional
+            Rotor speed, rad/s; default the reference ``rotor.omega``. Scaling always uses
+            the reference speed, so this only sets the parameter ``omega``.
+        """
+        b = self.blades[index]
+        m_ref = self.base_blade.mass_per_length
+        stiff = m_ref * self.omega**2 * self.radius**4
+        km_sq = b.km**2
+        return BladeParameters(
+            mass=b.mass_per_length / m_ref,
+            flap_stiffness=b.flap_stiffness / stiff,
+            lag_stiffness=b.lag_stiffness / stiff,
+            torsion_stiffness=b.torsion_stiffness / stiff,
+            km1_sq=b.km1**2,
+            km2_sq=km_sq - b.km1**2,
+            structural_coupling=b.structural_coupling,
+            precone=self.precone,
+            omega=(self.omega if omega is None else omega) / self.omega,
+            pitch_offset=b.pitch_offset,
+            chord=b.chord / self.radius,
+            lift_slope=b.lift_slope,
+            cd0=b.cd0,
+            air_density=self.air_density * self.radius**2 / m_ref,
+        )
+
+    def nonrotating_frequencies(self, index: int = 0) -> dict[str, float]:
+        """First clamped-free frequency of each field of blade ``index``, per rev."""
+        b = self.blades[index]
+        m, length = b.mass_per_length, self.length
+        beta1 = clamped_free_root(1)
+        polar = m * (b.km * self.radius) ** 2
+        return {
+            "flap": beta1**2 * math.sqrt(b.flap_stiffness / (m * length**4)) / self.omega,
+            "lag": beta1**2 * math.sqrt(b.lag_stiffness / (m * length**4)) / self.omega,
+            "torsion": torsion_root(1) * math.sqrt(b.torsion_stiffness / polar) / length / self.omega,
+        }
+
+
+def _stiffness_from_frequency(key: str, freq: float, m: float, km: float, omega: float,
+                              radius: float, length: float) -> float:
+    """Stiffness (N m^2) whose first clamped-free frequency is ``freq`` per rev."""
+    w = freq * omega
+    if key == "torsion_stiffness":
+        return m * (km * radius) ** 2 * (w * length / torsion_root(1)) ** 2
+    return m * length**4 * (w / clamped_free_root(1) ** 2) ** 2
+
+
+def _resolve_stiffness(source: str, prefix: str, props: dict, table: dict, rotor: dict) -> dict:
+    """Fill each stiffness of ``props`` from its frequency key in ``table``, or keep it.
+
+    The frequency is converted with the mass and ``km`` already in ``props``.
+    """
+    for key, fkey in FREQUENCY_KEYS.items():
+        both = key in table and fkey in table
+        if both:
+            raise InputError(source, f"{prefix}.{fkey}", f"give either {fkey} or {key}, not both")
+        if fkey in table:
+            freq = check_value(source, f"{prefix}.{fkey}", table[fkey], FREQUENCY_FIELDS[fkey])
+            props[key] = _stiffness_from_frequency(
+                key, freq, props["mass_per_length"], props["km"], rotor["omega"],
+                rotor["radius"], rotor["radius"] - rotor["root_offset"],
+            )
+        elif key not in props:
+            raise InputError(source, f"{prefix}.{fkey}", f"missing: give {fkey} (per rev) or {key} (N m^2)")
+    return props
+
+
+def _check_blade(source: str, prefix: str, b: BladeProperties, radius: float) -> None:
+    """Cross-field checks of a resolved blade."""
+    if b.km1 > b.km:
+        raise InputError(source, f"{prefix}.km1", f"must be <= km = {b.km:g} (got {b.km1:g})")
+    if b.chord >= radius:
+        raise InputError(source, f"{prefix}.chord", f"must be < rotor.radius = {radius:g} m")
+    for f in fields(b):
+        spec = BLADE_FIELDS.get(f.name)
+        if spec is not None:
+            check_value(source, f"{prefix}.{f.name}", getattr(b, f.name), replace(spec, required=True))
+
+
+def _base_blade(source: str, table: dict, rotor: dict) -> BladeProperties:
+    values = check_table(source, "blade", table, BLADE_FIELDS, extra_ok=tuple(FREQUENCY_FIELDS))
+    values = _resolve_stiffness(source, "blade", values, table, rotor)
+    blade = BladeProperties(**values)
+    _check_blade(source, "blade", blade, rotor["radius"])
+    return blade
+
+
+OVERRIDE_KEYS = ("blade", "scale", "pitch_offset_deg")
+
+
+def _override(source: str, k: int, table: dict, base: BladeProperties, rotor: dict) -> tuple[int, BladeProperties]:
+    """Apply one ``[[overrides]]`` table to the base blade; return (0-based index, blade)."""
+    prefix = f"overrides[{k}]"
+    physical = {n: replace(s, required=False) for n, s in BLADE_FIELDS.items()}
+    values = check_table(source, prefix, table, physical, extra_ok=OVERRIDE_KEYS + tuple(FREQUENCY_FIELDS))
+    if "blade" not in table:
+        raise InputError(source, f"{prefix}.blade", f"missing (the blade number, 1..{rotor['n_blades']})")
+    index = check_value(source, f"{prefix}.blade", table["blade"], Field(int, "", 1, rotor["n_blades"]))
+    props = {f.name: getattr(base, f.name) for f in fields(base)}
+    props.update(values)
+    for key, fkey in FREQUENCY_KEYS.items():
+        if fkey in table:
+            props.pop(key)
+    props = _resolve_stiffness(source, prefix, props, table, rotor)
+    if "pitch_offset_deg" in table:
+        deg = check_value(source, f"{prefix}.pitch_offset_deg", table["pitch_offset_deg"], Field(float, "deg", -10, 10))
+        props["pitch_offset"] = math.radians(deg)
+    scales = table.get("scale", {})
+    scale_specs = {n: Field(float, "", 0.0, 100.0, low_open=True, required=False) for n in BLADE_FIELDS}
+    scales = check_table(source, f"{prefix}.scale", scales, scale_specs)
+    for key, factor in scales.items():
+        props[key] *= factor
+    blade = BladeProperties(**props)
+    _check_blade(source, prefix, blade, rotor["radius"])
+    return index - 1, blade
+
+
+def _check_reference(source: str, ref: dict, data: RotorData) -> None:
+    implied = {"lock_number": data.lock_number(), "solidity": data.solidity}
+    for key, value in ref.items():
+        if abs(implied[key] - value) > REFERENCE_TOLERANCE * abs(value):
+            raise InputError(
+                source, f"reference.{key}",
+                f"the data imply {implied[key]:.5g}, not {value:g} (tolerance {REFERENCE_TOLERANCE:.1%})",
+            )
+
+
+TOP_LEVEL = ("rotor", "blade", "air", "model", "reference", "overrides")
+
+
+def parse_rotor(raw: dict, source: str) -> RotorData:
+    """Validate an already-parsed rotor table (e.g. from a case file) into RotorData."""
+    for key in raw:
+        if key not in TOP_LEVEL:
+            raise InputError(source, key, "unknown table; allowed: " + ", ".join(TOP_LEVEL))
+    for key in TOP_LEVEL[:4]:
+        if key not in raw:
+            raise InputError(source, key, "missing table")
+    rotor = check_table(source, "rotor", raw["rotor"], ROTOR_FIELDS)
+    if rotor["root_offset"] >= 0.5 * rotor["radius"]:
+        raise InputError(source, "rotor.root_offset", f"must be in [0, {0.5 * rotor['radius']:g}) m (half the radius)")
+    base = _base_blade(source, raw["blade"], rotor)
+    air = check_table(source, "air", raw["air"], AIR_FIELDS)
+    model = check_table(source, "model", raw["model"], MODEL_FIELDS)
+    if model["flap_modes"] + model["lag_modes"] + model["torsion_modes"] == 0:
+        raise InputError(source, "model.flap_modes", "at least one mode in all is needed")
+    blades = [base] * rotor["n_blades"]
+    overrides = raw.get("overrides", [])
+    if not isinstance(overrides, list):
+        raise InputError(source, "overrides", "must be an array of tables ([[overrides]])")
+    seen = set()
+    for k, table in enumerate(overrides):
+        index, blade = _override(source, k, table, base, rotor)
+        if index in seen:
+            raise InputError(source, f"overrides[{k}].blade", f"blade {index + 1} is overridden twice")
+        seen.add(index)
+        blades[index] = blade
+    disc = BladeDiscretisation(
+        flap_modes=model["flap_modes"], lag_modes=model["lag_modes"],
+        torsion_modes=model["torsion_modes"], root_offset=rotor["root_offset"] / rotor["radius"],
+        ordering=model["ordering"], n_gauss=model["n_gauss"],
+    )
+    data = RotorData(
+        source=source, n_blades=rotor["n_blades"], radius=rotor["radius"], omega=rotor["omega"],
+        root_offset=rotor["root_offset"], precone=math.radians(rotor["precone_deg"]),
+        air_density=air["density"], blades=tuple(blades), base_blade=base, discretisation=disc,
+    )
+    _check_reference(source, check_table(source, "reference", raw.get("reference", {}), REFERENCE_FIELDS), data)
+    return data
+
+
+def load_rotor(path: str | Path) -> RotorData:
+    """Load and validate a rotor file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file.
+
+    Returns
+    -------
+    RotorData
+
+    Raises
+    ------
+    InputError
+        Naming the file, the field and the allowed range of the first bad value.
+    """
+    return parse_rotor(load_toml(path), str(path))
