@@ -14,7 +14,7 @@ from symrotor.shapes import bending_shape, clamped_free_root, torsion_shape
 BLEVINS = [3.5160, 22.0345, 61.6972]  # (beta_n L)^2, Table 8-1
 
 
-@pytest.mark.parametrize("n, value", enumerate(BLEVINS, 1))
+@pytest.mark.parametrize("n, value", list(enumerate(BLEVINS, 1)))
 def test_clamped_free_roots(n, value):
     assert clamped_free_root(n) ** 2 == pytest.approx(value, abs=5e-5)
 
