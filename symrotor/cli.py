@@ -18,6 +18,7 @@ import numpy as np
 from . import __version__
 from .blade import build_blade_model
 from .errors import ConvergenceError, InputError, SymrotorError
+from .harmonics import as_list
 from .io import Progress
 from .rotordata import load_rotor
 from .validation import Field, check_value
@@ -104,8 +105,105 @@ def _print_modes(out: dict) -> None:
         print(f"fan diagram written to {out['plot']}")
 
 
+# -- response -------------------------------------------------------------------------
+def _response_parser(sub) -> None:
+    p = sub.add_parser("response", help="steady periodic response and hub loads for given controls")
+    p.add_argument("case", help="case file (TOML)")
+    p.add_argument("--harmonics", type=int, default=None, help="harmonics of the periodic solution")
+    p.add_argument("--no-check", action="store_true", help="skip the check with two more harmonics")
+    p.add_argument("--contributions", action="store_true",
+                   help="add each hub-load harmonic's split into blade-root-load harmonics")
+
+
+def _harmonic_block(table: dict, scale: float = 1.0) -> dict:
+    return {k: as_list(v, scale) for k, v in table.items()}
+
+
+def response_summary(res) -> dict:
+    """The JSON block of a periodic response (shared by ``response`` and ``trim``)."""
+    import math as _m
+
+    from .harmonics import complex_harmonics
+
+    rotor = res.case.rotor
+    n_max = res.n_max
+    blades = []
+    model = build_blade_model(rotor.discretisation)
+    sl = model.disc.slices()
+    for i, b in enumerate(res.blades):
+        tip = {
+            "w_tip_over_R": as_list(complex_harmonics(b.q[:, sl["flap"]].sum(1), n_max)),
+            "v_tip_over_R": as_list(complex_harmonics(b.q[:, sl["lag"]].sum(1), n_max)),
+            "phi_tip_deg": as_list(complex_harmonics(b.q[:, sl["torsion"]].sum(1), n_max), 180 / _m.pi),
+        }
+        blades.append({
+            "blade": i + 1, "tip": tip,
+            "root_loads": _harmonic_block(b.root_harmonics(n_max)),
+            "root_loads_modal": _harmonic_block(b.root_harmonics(n_max, "modal")),
+            "newton_iterations": b.iterations, "residual": b.residual,
+        })
+    eq2 = res.hub_harmonics(with_torsion=False)
+    return {
+        "CT": res.ct, "inflow": res.inflow, "harmonics": res.harmonics,
+        "harmonic_check": None if res.harmonic_change is None else {
+            "harmonics": [res.harmonics, res.harmonics + 2], "max_relative_change": res.harmonic_change},
+        "blades": blades,
+        "hub_loads": _harmonic_block(res.hub_harmonics()),
+        "hub_loads_eq2": {k: as_list(eq2[k]) for k in ("Mx", "My")},
+    }
+
+
+def _run_response(args, progress: Progress) -> dict:
+    from dataclasses import replace
+
+    from .cases import load_case
+    from .response import solve_checked, solve_periodic
+
+    case = load_case(args.case)
+    if args.harmonics is not None:
+        h = _argument("--harmonics", args.harmonics, Field(int, "", 2 * case.rotor.n_blades + 1, 40))
+        case = replace(case, harmonics=h)
+    progress.stage(f"building the blade model ({case.rotor.discretisation.n_dof} coordinates)")
+    res = solve_periodic(case, progress=progress) if args.no_check else solve_checked(case, progress)
+    out = {
+        "case": args.case, "mu": case.mu, "shaft_angle_deg": math.degrees(case.shaft_angle),
+        "controls": {k: math.degrees(getattr(case.controls, k[:-4])) for k in ("theta0_deg", "theta1c_deg", "theta1s_deg")},
+        "gust_ignored": case.gust is not None,
+    }
+    out.update(response_summary(res))
+    if args.contributions:
+        out["contributions"] = {
+            load: {str(p): [{"blade": c["blade"], "component": c["component"], "n": c["n"],
+                             "re": c["value"].real, "im": c["value"].imag} for c in lst]
+                   for p, lst in per.items() if lst}
+            for load, per in res.hub_contributions().items()}
+    return out
+
+
+def _print_response(out: dict) -> None:
+    c = out["controls"]
+    print(f"{out['case']}: mu {out['mu']:.3f}, shaft {out['shaft_angle_deg']:g} deg, theta0 {c['theta0_deg']:.3f}, "
+          f"theta1c {c['theta1c_deg']:.3f}, theta1s {c['theta1s_deg']:.3f} deg")
+    print(f"CT {out['CT']:.6f}  lambda {out['inflow']:.6f}  harmonics {out['harmonics']}", end="")
+    chk = out["harmonic_check"]
+    print(f"  (change with H+2: {chk['max_relative_change']:.1e})" if chk else "")
+    if out["gust_ignored"]:
+        print("note: the case's gust is transient; the periodic response ignores it")
+    for b in out["blades"]:
+        w = b["tip"]["w_tip_over_R"]
+        print(f"blade {b['blade']}: tip w/R mean {w[0]['amplitude']:+.4f}, 1/rev {w[1]['amplitude']:.4f} "
+              f"at {w[1]['phase_deg']:+.1f} deg")
+    print("hub loads (N, N m), amplitude per harmonic:")
+    loads = out["hub_loads"]
+    n_max = len(next(iter(loads.values())))
+    print("   n " + "".join(f"{k:>12}" for k in loads))
+    for n in range(n_max):
+        print(f"{n:>4} " + "".join(f"{loads[k][n]['amplitude']:>12.4g}" for k in loads))
+
+
 COMMANDS: dict[str, tuple[Callable, Callable, Callable]] = {
     "modes": (_modes_parser, _run_modes, _print_modes),
+    "response": (_response_parser, _run_response, _print_response),
 }
 
 

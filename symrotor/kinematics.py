@@ -65,3 +65,64 @@ def axial_vector(rot: ca.SX, drot: ca.SX) -> ca.SX:
 def cross(a: ca.SX, b: ca.SX) -> ca.SX:
     """Cross product of two 3-vectors."""
     return ca.cross(a, b)
+
+
+def section_kinematics() -> ca.Function:
+    """Kinematics of one span station as a small Function (called at every Gauss point).
+
+    Inputs (nondimensional, B frame): ``x`` station from the clamp; ``defl`` = [v, w, v',
+    w', v'', w'', phi, phi', u]; ``rate`` = time derivatives [v, w, v', w', phi, u];
+    ``pitch`` = [theta (with the blade's offset), dtheta/dtau]; ``e`` root offset over R;
+    ``cone`` = [cos, sin] of the precone; ``spin`` = rotor speed over Omega_ref.
+
+    Outputs: ``rot`` (3x3, rows e1, e2, e3 in B), ``pos`` (position of the elastic axis
+    from the shaft axis, B), ``vel`` (its absolute velocity, B), ``omega`` (absolute
+    angular velocity of the section, section components), ``kappa`` (curvature vector,
+    section components).
+    """
+    x, e, spin = ca.SX.sym("x"), ca.SX.sym("e"), ca.SX.sym("spin")
+    d = ca.SX.sym("defl", 9)
+    r = ca.SX.sym("rate", 6)
+    pitch = ca.SX.sym("pitch", 2)
+    cone = ca.SX.sym("cone", 2)
+    v, w, vp, wp, vpp, wpp, phi, phip, u = ca.vertsplit(d)
+    vd, wd, vpd, wpd, phid, ud = ca.vertsplit(r)
+
+    # Rotation and its span and time derivatives: alpha = theta + phi with theta' = 0.
+    s = ca.SX.sym("s", 3)
+    rot_s = section_rotation(s[0], s[1], s[2])
+    rot_fun = ca.Function("rot", [s], [rot_s, ca.jacobian(ca.vec(rot_s), s)])
+    rot, drot = rot_fun(ca.vertcat(vp, wp, pitch[0] + phi))
+    rot_x = ca.reshape(ca.mtimes(drot, ca.vertcat(vpp, wpp, phip)), 3, 3)
+    rot_t = ca.reshape(ca.mtimes(drot, ca.vertcat(vpd, wpd, pitch[1] + phid)), 3, 3)
+
+    cp, sp = cone[0], cone[1]
+    pos = ca.vertcat(e * cp + x + u, v, w - e * sp)
+    omega_b = spin * ca.vertcat(sp, 0, cp)
+    vel = ca.vertcat(ud, vd, wd) + cross(omega_b, pos)
+    omega = axial_vector(rot, rot_t) + ca.mtimes(rot, omega_b)
+    return ca.Function(
+        "section_kinematics",
+        [x, d, r, pitch, e, cone, spin],
+        [rot, pos, vel, omega, axial_vector(rot, rot_x)],
+        ["x", "defl", "rate", "pitch", "e", "cone", "spin"],
+        ["rot", "pos", "vel", "omega", "kappa"],
+    )
+
+
+def blade_frame_vector(vec_rot: ca.SX, cone: ca.SX) -> ca.SX:
+    """Components in B of a vector given in the rotating frame (precone ``cone`` = [c, s])."""
+    c, s = cone[0], cone[1]
+    return ca.vertcat(c * vec_rot[0] + s * vec_rot[2], vec_rot[1], -s * vec_rot[0] + c * vec_rot[2])
+
+
+def rotating_frame_vector(vec_b: ca.SX, cone: ca.SX) -> ca.SX:
+    """Components in the rotating frame of a vector given in B (inverse of the above)."""
+    c, s = cone[0], cone[1]
+    return ca.vertcat(c * vec_b[0] - s * vec_b[2], vec_b[1], s * vec_b[0] + c * vec_b[2])
+
+
+def hub_to_rotating(vec_h: ca.SX, psi: ca.SX) -> ca.SX:
+    """Components in the rotating frame of blade azimuth ``psi`` of a hub-frame vector."""
+    c, s = ca.cos(psi), ca.sin(psi)
+    return ca.vertcat(c * vec_h[0] + s * vec_h[1], -s * vec_h[0] + c * vec_h[1], vec_h[2])

@@ -2,7 +2,8 @@
 
 The blade is linearised about its steady deflected state at a constant collective (the
 propeller moment twists it even in vacuum): ``M dq'' + G dq' + K dq = 0`` with the exact
-CasADi Jacobians, and the frequencies are those of the first-order system.
+CasADi Jacobians, and the frequencies are those of the first-order system. "In vacuum"
+means the air density parameter is set to zero, whatever the blade's own value.
 """
 
 from __future__ import annotations
@@ -15,6 +16,15 @@ from .blade import BladeModel
 from .conventions import FIELDS
 from .errors import ConvergenceError
 from .parameters import PARAMETER_NAMES
+
+STILL_AIR = np.zeros(6)
+
+
+def in_vacuum(p: np.ndarray) -> np.ndarray:
+    """A copy of the parameter vector ``p`` with zero air density."""
+    out = np.array(p, dtype=float)
+    out[PARAMETER_NAMES.index("air_density")] = 0.0
+    return out
 
 
 @dataclass(frozen=True)
@@ -43,7 +53,7 @@ class Mode:
 def steady_deflection(
     model: BladeModel, p: np.ndarray, theta: float, tol: float = 1e-12, max_iter: int = 30
 ) -> np.ndarray:
-    """Steady deflection ``q`` with ``R(q, 0, 0; theta) = 0`` by Newton's method.
+    """Steady deflection in vacuum, ``R(q, 0, 0; theta) = 0``, by Newton's method.
 
     Parameters
     ----------
@@ -71,9 +81,10 @@ def steady_deflection(
     q = np.zeros(n)
     zero = np.zeros(n)
     pitch = [theta, 0.0, 0.0]
+    p = in_vacuum(p)
     res = np.inf
     for _ in range(max_iter):
-        r, k, _, _ = model.jacobians(q, zero, zero, pitch, 0.0, p)
+        r, k, _, _ = model.jacobians(q, zero, zero, pitch, 0.0, STILL_AIR, p)
         r = np.asarray(r).ravel()
         res = np.max(np.abs(r))
         if res < tol:
@@ -85,7 +96,7 @@ def steady_deflection(
 
 
 def linearise(model: BladeModel, p: np.ndarray, theta: float, q0: np.ndarray):
-    """Mass, gyroscopic and stiffness matrices about the steady state ``q0``.
+    """Mass, gyroscopic and stiffness matrices in vacuum about the steady state ``q0``.
 
     Returns
     -------
@@ -94,7 +105,7 @@ def linearise(model: BladeModel, p: np.ndarray, theta: float, q0: np.ndarray):
     """
     n = model.disc.n_dof
     zero = np.zeros(n)
-    _, k, g, m = model.jacobians(q0, zero, zero, [theta, 0.0, 0.0], 0.0, p)
+    _, k, g, m = model.jacobians(q0, zero, zero, [theta, 0.0, 0.0], 0.0, STILL_AIR, in_vacuum(p))
     return np.asarray(m), np.asarray(g), np.asarray(k)
 
 

@@ -47,6 +47,8 @@ class BladeParameters:
         Section profile-drag coefficient.
     air_density : float
         ``rho R^2 / m_ref``.
+    noncirculatory : float
+        1 to include the non-circulatory (apparent-mass) airloads, 0 to drop them.
     """
 
     mass: float
@@ -63,6 +65,7 @@ class BladeParameters:
     lift_slope: float
     cd0: float
     air_density: float
+    noncirculatory: float = 1.0
 
     def vector(self) -> np.ndarray:
         """Return the parameters as the vector ``p`` the blade Functions take."""

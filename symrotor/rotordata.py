@@ -58,6 +58,9 @@ FREQUENCY_FIELDS = {k: Field(float, "per rev", **POS, required=False) for k in F
 
 AIR_FIELDS = {"density": Field(float, "kg/m^3", 0.0, 3.0, low_open=True)}
 
+#: Aerodynamic modelling switches (numerical options with documented defaults).
+AERO_FIELDS = {"noncirculatory": Field(bool, required=False, default=True)}
+
 MODEL_FIELDS = {
     "flap_modes": Field(int, "", 0, 10),
     "lag_modes": Field(int, "", 0, 10),
@@ -136,6 +139,8 @@ class RotorData:
     base_blade : BladeProperties
         The ``[blade]`` table's blade (the reference for nondimensional mass).
     discretisation : BladeDiscretisation
+    noncirculatory : bool
+        Whether the apparent-mass airloads are included.
     """
 
     source: str
@@ -148,6 +153,7 @@ class RotorData:
     blades: tuple
     base_blade: BladeProperties
     discretisation: BladeDiscretisation
+    noncirculatory: bool = True
 
     @property
     def length(self) -> float:
@@ -196,7 +202,16 @@ class RotorData:
             lift_slope=b.lift_slope,
             cd0=b.cd0,
             air_density=self.air_density * self.radius**2 / m_ref,
+            noncirculatory=1.0 if self.noncirculatory else 0.0,
         )
+
+    def force_scale(self) -> float:
+        """Newtons per unit of nondimensional force, ``m_ref Omega^2 R^2``."""
+        return self.base_blade.mass_per_length * self.omega**2 * self.radius**2
+
+    def moment_scale(self) -> float:
+        """Newton metres per unit of nondimensional moment, ``m_ref Omega^2 R^3``."""
+        return self.force_scale() * self.radius
 
     def nonrotating_frequencies(self, index: int = 0) -> dict[str, float]:
         """First clamped-free frequency of each field of blade ``index``, per rev."""
@@ -300,11 +315,25 @@ def _check_reference(source: str, ref: dict, data: RotorData) -> None:
             )
 
 
-TOP_LEVEL = ("rotor", "blade", "air", "model", "reference", "overrides")
+TOP_LEVEL = ("rotor", "blade", "air", "model", "aero", "reference", "overrides")
 
 
-def parse_rotor(raw: dict, source: str) -> RotorData:
-    """Validate an already-parsed rotor table (e.g. from a case file) into RotorData."""
+def parse_rotor(raw: dict, source: str, extra_overrides: list | None = None,
+                extra_source: str | None = None) -> RotorData:
+    """Validate a parsed rotor file into RotorData.
+
+    Parameters
+    ----------
+    raw : dict
+        The parsed TOML.
+    source : str
+        Its file name, for messages.
+    extra_overrides : list, optional
+        Further ``[[overrides]]`` tables (e.g. from a flight case), applied after the
+        file's own; a blade may still be overridden only once.
+    extra_source : str, optional
+        File the extra overrides came from, for messages.
+    """
     for key in raw:
         if key not in TOP_LEVEL:
             raise InputError(source, key, "unknown table; allowed: " + ", ".join(TOP_LEVEL))
@@ -324,10 +353,12 @@ def parse_rotor(raw: dict, source: str) -> RotorData:
     if not isinstance(overrides, list):
         raise InputError(source, "overrides", "must be an array of tables ([[overrides]])")
     seen = set()
-    for k, table in enumerate(overrides):
-        index, blade = _override(source, k, table, base, rotor)
+    tagged = [(source, k, t) for k, t in enumerate(overrides)]
+    tagged += [(extra_source or source, k, t) for k, t in enumerate(extra_overrides or [])]
+    for src, k, table in tagged:
+        index, blade = _override(src, k, table, base, rotor)
         if index in seen:
-            raise InputError(source, f"overrides[{k}].blade", f"blade {index + 1} is overridden twice")
+            raise InputError(src, f"overrides[{k}].blade", f"blade {index + 1} is overridden twice")
         seen.add(index)
         blades[index] = blade
     disc = BladeDiscretisation(
@@ -335,10 +366,12 @@ def parse_rotor(raw: dict, source: str) -> RotorData:
         torsion_modes=model["torsion_modes"], root_offset=rotor["root_offset"] / rotor["radius"],
         ordering=model["ordering"], n_gauss=model["n_gauss"],
     )
+    aero = check_table(source, "aero", raw.get("aero", {}), AERO_FIELDS)
     data = RotorData(
         source=source, n_blades=rotor["n_blades"], radius=rotor["radius"], omega=rotor["omega"],
         root_offset=rotor["root_offset"], precone=math.radians(rotor["precone_deg"]),
         air_density=air["density"], blades=tuple(blades), base_blade=base, discretisation=disc,
+        noncirculatory=aero["noncirculatory"],
     )
     _check_reference(source, check_table(source, "reference", raw.get("reference", {}), REFERENCE_FIELDS), data)
     return data

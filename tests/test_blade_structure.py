@@ -46,20 +46,21 @@ def test_jacobians_match_finite_differences(ordering):
     n = model.disc.n_dof
     q, qd, qdd = (0.05 * rng.standard_normal(n) for _ in range(3))
     pitch = [0.2, 0.05, -0.03]
-    p = _blade().vector()
-    r0, dq, dqd, dqdd = (np.asarray(a) for a in model.jacobians(q, qd, qdd, pitch, 0.3, p))
+    p = _blade().vector()  # in air: the aerodynamic terms are checked too
+    flight = [0.15, 0.01, -0.05, 0.001, 0.0, 0.002]
+    r0, dq, dqd, dqdd = (np.asarray(a) for a in model.jacobians(q, qd, qdd, pitch, 0.3, flight, p))
     h = 1e-6
     for jac, which in ((dq, 0), (dqd, 1), (dqdd, 2)):
         fd = np.zeros((n, n))
         for j in range(n):
             args = [q.copy(), qd.copy(), qdd.copy()]
             args[which][j] += h
-            rp = np.asarray(model.residual(*args, pitch, 0.3, p)).ravel()
+            rp = np.asarray(model.residual(*args, pitch, 0.3, flight, p)).ravel()
             args[which][j] -= 2 * h
-            rm = np.asarray(model.residual(*args, pitch, 0.3, p)).ravel()
+            rm = np.asarray(model.residual(*args, pitch, 0.3, flight, p)).ravel()
             fd[:, j] = (rp - rm) / (2 * h)
         assert np.allclose(jac, fd, rtol=1e-6, atol=1e-8)
-    assert np.allclose(np.asarray(model.residual(q, qd, qdd, pitch, 0.3, p)).ravel(), r0.ravel())
+    assert np.allclose(np.asarray(model.residual(q, qd, qdd, pitch, 0.3, flight, p)).ravel(), r0.ravel())
 
 
 def test_ordering_keeps_exactly_the_second_degree_terms():
@@ -71,11 +72,12 @@ def test_ordering_keeps_exactly_the_second_degree_terms():
     z = [rng.standard_normal(n) for _ in range(3)]
     pitch = [0.25, 0.1, 0.02]
     p = _blade().vector()
+    flight = [0.15, 0.0, -0.05, 0.0, 0.0, 0.0]
 
     def gap(s):
         args = [s * zi for zi in z]
-        a = np.asarray(full.residual(*args, pitch, 0.0, p)).ravel()
-        b = np.asarray(ordered.residual(*args, pitch, 0.0, p)).ravel()
+        a = np.asarray(full.residual(*args, pitch, 0.7, flight, p)).ravel()
+        b = np.asarray(ordered.residual(*args, pitch, 0.7, flight, p)).ravel()
         return np.linalg.norm(a - b)
 
     g1, g2 = gap(1e-2), gap(2e-2)

@@ -18,13 +18,13 @@ from conftest import uniform_blade
 def test_jacobi_integral_conserved(ordering):
     model = build_blade_model(BladeDiscretisation(2, 2, 1, ordering=ordering, n_gauss=12))
     n = model.disc.n_dof
-    p = uniform_blade(km1=0.01, km2=0.024, coupling=0.7).replace(precone=0.04).vector()
+    p = uniform_blade(km1=0.01, km2=0.024, coupling=0.7).replace(precone=0.04, air_density=0.0).vector()
     pitch = [np.radians(10.0), 0.0, 0.0]
     zero = np.zeros(n)
 
     def rhs(_, y):
         q, qd = y[:n], y[n:]
-        r = np.asarray(model.residual(q, qd, zero, pitch, 0.0, p)).ravel()
+        r = np.asarray(model.residual(q, qd, zero, pitch, 0.0, np.zeros(6), p)).ravel()
         m = np.asarray(model.mass(q, pitch, p))
         return np.concatenate([qd, -np.linalg.solve(m, r)])
 

@@ -68,7 +68,7 @@ def test_stiffness_given_directly(models_dir, tmp_path):
 # Each bad file: (edit of the paper file, field the message must name, words it must hold)
 BAD = {
     "unknown key": (("chord = 0.27", "chord = 0.27\ncord = 0.3"), "blade.cord", "unknown key"),
-    "unknown table": (("[air]", "[aero]\nx = 1\n[air]"), "aero", "unknown table"),
+    "unknown table": (("[air]", "[aerodynamics]\nx = 1\n[air]"), "aerodynamics", "unknown table"),
     "missing key": (("mass_per_length = 5.9", ""), "blade.mass_per_length", "missing"),
     "missing table": (None, "air", "missing table"),
     "wrong type": (("n_blades = 4", 'n_blades = "four"'), "rotor.n_blades", "must be an integer"),

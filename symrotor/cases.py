@@ -1,0 +1,179 @@
+"""Flight cases: a rotor, a flight condition, controls, blade overrides and an optional gust.
+
+A case file is TOML (keys in ``docs/data.md``):
+
+```toml
+rotor = "../rotor_4blade.toml"      # path relative to this file
+[flight]
+mu = 0.15                           # advance ratio V cos(alpha_s) / (Omega R)
+shaft_angle_deg = 3.0               # nose down positive
+[controls]
+theta0_deg = 10.8
+theta1c_deg = 0.85
+theta1s_deg = -4.17
+[inflow]
+model = "momentum"                  # or "fixed", with lambda = ...
+[[overrides]]                       # blade overrides, as in rotor files
+blade = 1
+scale = { lift_slope = 1.025 }
+[gust]
+direction = "vertical"              # or "horizontal" (head-on)
+amplitude = 1.0                     # V_g, m/s
+onset = 100.0                       # s
+length = 112.5                      # m (the paper: 25 R)
+[solver]
+harmonics = 12                      # per blade, time-spectral
+```
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from .errors import InputError
+from .gust import DIRECTIONS, Gust
+from .rotordata import RotorData, parse_rotor
+from .validation import Field, check_table, check_value, load_toml
+
+FLIGHT_FIELDS = {
+    "mu": Field(float, "", 0.0, 0.5),
+    "shaft_angle_deg": Field(float, "deg", -15.0, 15.0),
+}
+CONTROL_FIELDS = {
+    "theta0_deg": Field(float, "deg", -10.0, 30.0),
+    "theta1c_deg": Field(float, "deg", -20.0, 20.0),
+    "theta1s_deg": Field(float, "deg", -20.0, 20.0),
+}
+INFLOW_FIELDS = {
+    "model": Field(str, "", choices=("momentum", "fixed")),
+    "lambda": Field(float, "", -0.2, 0.3, required=False),
+}
+GUST_FIELDS = {
+    "direction": Field(str, "", choices=DIRECTIONS),
+    "amplitude": Field(float, "m/s", 0.0, 50.0, low_open=True),
+    "onset": Field(float, "s", 0.0),
+    "length": Field(float, "m", 0.0, low_open=True),
+}
+SOLVER_FIELDS = {
+    "harmonics": Field(int, "", 1, 40, required=False),
+    "tolerance": Field(float, "", 0.0, 1e-3, low_open=True, required=False, default=1e-10),
+}
+TOP_LEVEL = ("rotor", "flight", "controls", "inflow", "overrides", "gust", "solver")
+
+
+@dataclass(frozen=True)
+class Controls:
+    """Swash-plate pitch ``theta0 + theta1c cos(psi) + theta1s sin(psi)``, rad."""
+
+    theta0: float
+    theta1c: float
+    theta1s: float
+
+    def pitch(self, psi, spin: float = 1.0):
+        """``[theta, dtheta/dtau, d2theta/dtau2]`` at azimuths ``psi`` (rotor speed ratio ``spin``)."""
+        import numpy as np
+
+        c, s = np.cos(psi), np.sin(psi)
+        return np.stack([
+            self.theta0 + self.theta1c * c + self.theta1s * s,
+            spin * (-self.theta1c * s + self.theta1s * c),
+            -spin**2 * (self.theta1c * c + self.theta1s * s),
+        ], axis=-1)
+
+
+@dataclass(frozen=True)
+class Case:
+    """A validated flight case.
+
+    Attributes
+    ----------
+    source : str
+        The case file.
+    rotor : RotorData
+        The rotor with the case's blade overrides applied.
+    mu : float
+        Advance ratio.
+    shaft_angle : float
+        rad, nose down positive.
+    controls : Controls
+    inflow_model : str
+        ``"momentum"`` or ``"fixed"``.
+    fixed_inflow : float or None
+        Total inflow ratio when ``inflow_model == "fixed"``.
+    gust : Gust or None
+    harmonics : int
+        Harmonics of the time-spectral periodic solution.
+    tolerance : float
+        Newton tolerance on the residual's infinity norm.
+    """
+
+    source: str
+    rotor: RotorData
+    mu: float
+    shaft_angle: float
+    controls: Controls
+    inflow_model: str
+    fixed_inflow: float | None
+    gust: Gust | None
+    harmonics: int
+    tolerance: float
+
+    @property
+    def flight_speed(self) -> float:
+        """True air speed, m/s."""
+        return self.mu * self.rotor.omega * self.rotor.radius / math.cos(self.shaft_angle)
+
+    def replace_controls(self, controls: Controls) -> "Case":
+        """A copy with other controls."""
+        from dataclasses import replace
+
+        return replace(self, controls=controls)
+
+
+def _table(source: str, raw: dict, key: str, specs: dict, required: bool = True) -> dict:
+    """Check table ``key``; an absent optional table gives its defaults (empty if none)."""
+    if key not in raw and required:
+        raise InputError(source, key, "missing table")
+    return check_table(source, key, raw.get(key, {}), specs)
+
+
+def load_case(path: str | Path) -> Case:
+    """Load and validate a case file (and the rotor file it names).
+
+    Raises
+    ------
+    InputError
+        Naming the file, the field and the allowed range of the first bad value.
+    """
+    path = Path(path)
+    source = str(path)
+    raw = load_toml(path)
+    for key in raw:
+        if key not in TOP_LEVEL:
+            raise InputError(source, key, "unknown key; allowed: " + ", ".join(TOP_LEVEL))
+    if "rotor" not in raw:
+        raise InputError(source, "rotor", "missing (path of the rotor file, relative to this file)")
+    rotor_path = path.parent / check_value(source, "rotor", raw["rotor"], Field(str))
+    if not rotor_path.is_file():
+        raise InputError(source, "rotor", f"rotor file {rotor_path} not found")
+    overrides = raw.get("overrides", [])
+    if not isinstance(overrides, list):
+        raise InputError(source, "overrides", "must be an array of tables ([[overrides]])")
+    rotor = parse_rotor(load_toml(rotor_path), str(rotor_path), overrides, source)
+
+    flight = _table(source, raw, "flight", FLIGHT_FIELDS)
+    controls = _table(source, raw, "controls", CONTROL_FIELDS)
+    inflow = _table(source, raw, "inflow", INFLOW_FIELDS)
+    if inflow["model"] == "fixed" and "lambda" not in inflow:
+        raise InputError(source, "inflow.lambda", "missing: a fixed inflow needs lambda, in [-0.2, 0.3]")
+    gust = _table(source, raw, "gust", GUST_FIELDS) if "gust" in raw else {}
+    solver = _table(source, raw, "solver", SOLVER_FIELDS, required=False)
+    harmonics = solver.get("harmonics", 2 * rotor.n_blades + 4)
+    return Case(
+        source=source, rotor=rotor, mu=flight["mu"], shaft_angle=math.radians(flight["shaft_angle_deg"]),
+        controls=Controls(*(math.radians(controls[k]) for k in ("theta0_deg", "theta1c_deg", "theta1s_deg"))),
+        inflow_model=inflow["model"], fixed_inflow=inflow.get("lambda"),
+        gust=Gust(**gust) if gust else None, harmonics=harmonics, tolerance=solver["tolerance"],
+    )

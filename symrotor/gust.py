@@ -1,0 +1,99 @@
+"""Discrete 1 - cos gusts and the air velocity at the hub in steady flight.
+
+A gust is uniform over the disc (as in the paper) and moves with the air: its profile in
+time for an aircraft at speed ``V`` is ``v_g(t) = V_g (1 - cos(2 pi V (t - t0) / L_g))`` for
+``t0 <= t <= t0 + L_g / V`` and zero otherwise. The paper's eq. (5) is this profile with
+``L_g = 25 R`` and ``V = mu Omega R``. A vertical gust blows upwards in the Earth frame, a
+horizontal (front) gust blows against the aircraft, i.e. it adds to the free stream.
+
+Earth and hub frames: the shaft is tilted nose down by ``alpha_s``, so with Earth axes X
+aft and Z up, ``x_H = cos(a) X + sin(a) Z`` and ``z_H = -sin(a) X + cos(a) Z``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+DIRECTIONS = ("vertical", "horizontal")
+
+
+@dataclass(frozen=True)
+class Gust:
+    """A discrete 1 - cos gust.
+
+    Attributes
+    ----------
+    direction : str
+        ``"vertical"`` (upwards) or ``"horizontal"`` (head-on, along the free stream).
+    amplitude : float
+        ``V_g``, m/s (the peak gust speed is ``2 V_g``).
+    onset : float
+        Time the gust starts, s.
+    length : float
+        Gust length ``L_g``, m.
+    """
+
+    direction: str
+    amplitude: float
+    onset: float
+    length: float
+
+    def duration(self, speed: float) -> float:
+        """Time the aircraft spends in the gust, s, at flight speed ``speed`` (m/s)."""
+        return self.length / speed
+
+    def velocity(self, t: float | np.ndarray, speed: float) -> tuple[np.ndarray, np.ndarray]:
+        """Gust speed ``v_g`` (m/s) and its rate (m/s^2) at times ``t`` for flight speed ``speed``."""
+        t = np.asarray(t, dtype=float)
+        k = 2 * np.pi * speed / self.length
+        s = t - self.onset
+        inside = (s >= 0) & (s <= self.length / speed)
+        vg = np.where(inside, self.amplitude * (1 - np.cos(k * s)), 0.0)
+        rate = np.where(inside, self.amplitude * k * np.sin(k * s), 0.0)
+        return vg, rate
+
+
+def hub_air_velocity(mu: float, lam: float, shaft_angle: float, gust_earth: np.ndarray,
+                     gust_rate_earth: np.ndarray, omega: float, radius: float) -> np.ndarray:
+    """The ``flight`` input of the blade Functions: air velocity at the hub in H and its rate.
+
+    Parameters
+    ----------
+    mu : float
+        Advance ratio ``V cos(alpha_s) / (Omega R)``.
+    lam : float
+        Total inflow ratio ``mu tan(alpha_s) + lambda_i`` (positive down through the disc).
+    shaft_angle : float
+        ``alpha_s``, rad, nose down positive.
+    gust_earth, gust_rate_earth : numpy.ndarray
+        Gust air velocity (X aft, Z up) in m/s and its rate in m/s^2.
+    omega, radius : float
+        ``Omega_ref`` (rad/s) and ``R`` (m): velocities are scaled by ``Omega_ref R`` and
+        time rates are per ``tau = Omega_ref t``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``[Vx, Vy, Vz, dVx/dtau, dVy/dtau, dVz/dtau]`` over ``Omega_ref R``.
+    """
+    c, s = math.cos(shaft_angle), math.sin(shaft_angle)
+
+    def to_hub(v):
+        return np.array([c * v[0] + s * v[1], 0.0, -s * v[0] + c * v[1]])
+
+    tip_speed = omega * radius
+    steady = np.array([mu, 0.0, -lam])
+    return np.concatenate([steady + to_hub(gust_earth) / tip_speed,
+                           to_hub(gust_rate_earth) / (omega * tip_speed)])
+
+
+def gust_components(gust: Gust | None, vg: float, rate: float) -> tuple[np.ndarray, np.ndarray]:
+    """Earth-frame gust vector (X aft, Z up) and its rate for gust speed ``vg``."""
+    if gust is None:
+        return np.zeros(2), np.zeros(2)
+    if gust.direction == "vertical":
+        return np.array([0.0, vg]), np.array([0.0, rate])
+    return np.array([vg, 0.0]), np.array([rate, 0.0])

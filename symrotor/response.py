@@ -1,0 +1,315 @@
+"""Steady periodic response of every blade for prescribed controls (time-spectral collocation).
+
+Each blade's coordinates are sampled at ``K = 2H + 1`` equally spaced azimuths of its own
+revolution; rates come from the spectral differentiation matrix ``D``
+(``q' = Omega D q``, ``q'' = Omega^2 D^2 q``), and the blade residual must vanish at every
+sample. Newton's method with the exact CasADi Jacobians solves the ``K n`` equations of
+each blade; the blades are coupled only through the uniform inflow, which a secant
+iteration on the momentum equation
+
+    lambda = mu tan(alpha_s) + C_T / (2 sqrt(mu^2 + lambda^2))
+
+settles. A symmetric rotor's blades are identical functions of their own azimuth, so only
+distinct blades are solved. The number of harmonics is checked by re-solving with two more.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from .blade import BladeModel, build_blade_model
+from .cases import Case
+from .errors import ConvergenceError
+from .gust import hub_air_velocity
+from .harmonics import collocation_points, complex_harmonics, differentiation_matrix
+from .hubloads import COMPONENTS, contributions, hub_harmonics, paper_components
+from .io import Progress
+
+
+@dataclass
+class BladeResponse:
+    """Periodic response of one blade, sampled at its own collocation azimuths.
+
+    Attributes
+    ----------
+    psi : numpy.ndarray
+        The blade's azimuths, rad, shape (K,).
+    q, qd, qdd : numpy.ndarray
+        Coordinates and their rates per tau, shape (K, n).
+    force, moment : numpy.ndarray
+        Root loads on the hub by force summation, rotating frame, N and N m, (K, 3).
+    modal_moment, modal_shear : numpy.ndarray
+        Root moment and transverse shear from the elastic curvatures, N m and N, (K, 3).
+    iterations : int
+        Newton iterations of the last solve.
+    residual : float
+        Infinity norm of the residual reached (nondimensional).
+    """
+
+    psi: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    force: np.ndarray
+    moment: np.ndarray
+    modal_moment: np.ndarray
+    modal_shear: np.ndarray
+    iterations: int
+    residual: float
+
+    def root_harmonics(self, n_max: int, method: str = "summation") -> dict[str, np.ndarray]:
+        """Complex harmonics of the paper's root loads (:mod:`symrotor.hubloads`)."""
+        if method == "summation":
+            comps = paper_components(self.force, self.moment)
+        else:
+            force = self.force.copy()
+            force[:, 1:] = self.modal_shear[:, 1:]  # tension stays from force summation
+            comps = paper_components(force, self.modal_moment)
+        return {c: complex_harmonics(v, n_max) for c, v in comps.items()}
+
+
+@dataclass
+class RotorResponse:
+    """Periodic response of the rotor.
+
+    Attributes
+    ----------
+    case : Case
+    harmonics : int
+        Harmonics of the collocation.
+    inflow : float
+        Total inflow ratio lambda.
+    ct : float
+        Thrust coefficient ``T / (rho pi R^2 (Omega R)^2)``.
+    blades : list of BladeResponse
+        One per blade (identical blades share one object).
+    harmonic_change : float or None
+        Largest relative change of the hub-load harmonics (up to 2N+1) and C_T when two
+        harmonics are added; None when not checked.
+    """
+
+    case: Case
+    harmonics: int
+    inflow: float
+    ct: float
+    blades: list
+    harmonic_change: float | None = None
+    extras: dict = field(default_factory=dict)
+
+    @property
+    def n_max(self) -> int:
+        """Highest harmonic reported: 2N + 1, or what the collocation resolves."""
+        return min(2 * self.case.rotor.n_blades + 1, self.harmonics)
+
+    def hub_harmonics(self, with_torsion: bool = True, method: str = "summation") -> dict[str, np.ndarray]:
+        """Complex harmonics of T, H, Y (N) and Mx, My, Q (N m), 0..2N+1."""
+        roots = [b.root_harmonics(self.harmonics, method) for b in self.blades]
+        return hub_harmonics(roots, self.case.rotor.root_offset, self.n_max, with_torsion)
+
+    def hub_contributions(self, with_torsion: bool = True) -> dict:
+        """Each hub-load harmonic split into blade-root-load harmonics (:func:`contributions`)."""
+        roots = [b.root_harmonics(self.harmonics) for b in self.blades]
+        return contributions(roots, self.case.rotor.root_offset, self.n_max, with_torsion)
+
+
+@lru_cache(maxsize=8)
+def _mapped(model: BladeModel, k: int) -> tuple[ca.Function, ca.Function, ca.Function]:
+    """The blade Functions mapped over K collocation points."""
+    return model.jacobians.map(k), model.root_loads.map(k), model.root_loads_modal.map(k)
+
+
+def _collocation_jacobian(a, b, c, d, d2, spin):
+    """Jacobian of the stacked residual: ``A_k delta_kj + spin D_kj B_k + spin^2 D2_kj C_k``."""
+    k, n = len(d), a.shape[0]
+    jac = np.zeros((k * n, k * n))
+    for i in range(k):
+        blk = slice(i * n, (i + 1) * n)
+        bi, ci = b[:, blk], c[:, blk]
+        jac[blk, :] = np.kron(spin * d[i], bi) + np.kron(spin**2 * d2[i], ci)
+        jac[blk, blk] += a[:, blk]
+    return jac
+
+
+def solve_blade(model: BladeModel, p: np.ndarray, pitch: np.ndarray, flight: np.ndarray,
+                n_harmonics: int, q0: np.ndarray | None = None, tol: float = 1e-10,
+                max_iter: int = 30, spin: float = 1.0) -> tuple[np.ndarray, int, float]:
+    """Periodic response of one blade by Newton's method on the collocation equations.
+
+    Parameters
+    ----------
+    model : BladeModel
+    p : numpy.ndarray
+        Blade parameters.
+    pitch : numpy.ndarray
+        ``(K, 3)`` pitch and its rates at the collocation azimuths.
+    flight : numpy.ndarray
+        ``(K, 6)`` air velocity at the hub and its rate (see :class:`BladeModel`).
+    n_harmonics : int
+        H, so K = 2H + 1.
+    q0 : numpy.ndarray, optional
+        Starting guess (K, n); zero by default.
+    tol : float
+        Tolerance on the residual's infinity norm.
+    spin : float
+        Rotor speed over Omega_ref.
+
+    Returns
+    -------
+    q : numpy.ndarray
+        (K, n) coordinates.
+    iterations : int
+    residual : float
+
+    Raises
+    ------
+    ConvergenceError
+        With the residual reached.
+    """
+    k = 2 * n_harmonics + 1
+    n = model.disc.n_dof
+    psi = collocation_points(n_harmonics)
+    d = differentiation_matrix(n_harmonics)
+    d2 = d @ d
+    jac_fun = _mapped(model, k)[0]
+    q = np.zeros((k, n)) if q0 is None else np.array(q0, dtype=float)
+    res = np.inf
+    for it in range(max_iter + 1):
+        qd, qdd = spin * d @ q, spin**2 * d2 @ q
+        r, a, b, c = (np.asarray(x) for x in jac_fun(q.T, qd.T, qdd.T, pitch.T, psi, flight.T, p))
+        r = r.T.ravel()
+        res = float(np.max(np.abs(r)))
+        if not np.isfinite(res):
+            break
+        if res < tol:
+            return q, it, res
+        if it == max_iter:
+            break
+        step = np.linalg.solve(_collocation_jacobian(a, b, c, d, d2, spin), r)
+        q = q - step.reshape(k, n)
+    raise ConvergenceError("periodic blade response", res, f"{max_iter} Newton iterations, H = {n_harmonics}")
+
+
+def _blade_response(model, p, pitch, flight, h, q, it, res, rotor) -> BladeResponse:
+    k = 2 * h + 1
+    psi = collocation_points(h)
+    d = differentiation_matrix(h)
+    qd, qdd = d @ q, d @ d @ q
+    _, loads, modal = _mapped(model, k)
+    f, m = (np.asarray(x).T for x in loads(q.T, qd.T, qdd.T, pitch.T, psi, flight.T, p))
+    mm, ms = (np.asarray(x).T for x in modal(q.T, pitch.T, p))
+    fs, ms_ = rotor.force_scale(), rotor.moment_scale()
+    return BladeResponse(psi, q, qd, qdd, f * fs, m * ms_, mm * ms_, ms * fs, it, res)
+
+
+def _distinct(rotor) -> list[int]:
+    """Index of the first blade equal to each blade (identical blades share a solution)."""
+    first = []
+    for i, b in enumerate(rotor.blades):
+        first.append(next(j for j in range(i + 1) if rotor.blades[j] == b))
+    return first
+
+
+def _steady_flight(case: Case, lam: float, k: int) -> np.ndarray:
+    rotor = case.rotor
+    air = hub_air_velocity(case.mu, lam, case.shaft_angle, np.zeros(2), np.zeros(2), rotor.omega, rotor.radius)
+    return np.tile(air, (k, 1))
+
+
+def _solve_all(case: Case, h: int, lam: float, guesses: dict) -> tuple[list, float]:
+    """Solve every distinct blade at inflow ``lam``; return blade responses and C_T."""
+    rotor = case.rotor
+    model = build_blade_model(rotor.discretisation)
+    psi = collocation_points(h)
+    pitch = case.controls.pitch(psi)
+    flight = _steady_flight(case, lam, len(psi))
+    first = _distinct(rotor)
+    solved = {}
+    for i, j in enumerate(first):
+        if j != i:
+            continue
+        p = rotor.parameters(i).vector()
+        q, it, res = solve_blade(model, p, pitch, flight, h, guesses.get(i), case.tolerance)
+        guesses[i] = q
+        solved[i] = _blade_response(model, p, pitch, flight, h, q, it, res, rotor)
+    blades = [solved[j] for j in first]
+    thrust = sum(float(np.mean(b.force[:, 2])) for b in blades)
+    ct = thrust / (rotor.air_density * math.pi * rotor.radius**2 * (rotor.omega * rotor.radius) ** 2)
+    return blades, ct
+
+
+def _inflow_residual(case: Case, lam: float, ct: float) -> float:
+    return lam - case.mu * math.tan(case.shaft_angle) - ct / (2 * math.sqrt(case.mu**2 + lam**2))
+
+
+def solve_periodic(case: Case, harmonics: int | None = None, progress: Progress | None = None,
+                   tol_inflow: float = 1e-10, max_inflow_iter: int = 30) -> RotorResponse:
+    """Periodic response of the rotor for the case's controls, with its inflow.
+
+    Parameters
+    ----------
+    case : Case
+    harmonics : int, optional
+        H; default the case's.
+    progress : Progress, optional
+    tol_inflow : float
+        Tolerance on the momentum-equation residual.
+
+    Raises
+    ------
+    ConvergenceError
+        If a blade or the inflow iteration does not converge.
+    """
+    h = case.harmonics if harmonics is None else harmonics
+    progress = progress or Progress(False)
+    guesses: dict = {}
+    if case.inflow_model == "fixed":
+        lam = case.fixed_inflow
+        blades, ct = _solve_all(case, h, lam, guesses)
+        return RotorResponse(case, h, lam, ct, blades)
+    # Secant on the momentum equation from the hover estimate of the blade-element thrust.
+    rotor = case.rotor
+    sigma_a = rotor.solidity * rotor.base_blade.lift_slope
+    lam0 = case.mu * math.tan(case.shaft_angle) + math.sqrt(max(sigma_a / 4 * case.controls.theta0 / 3, 1e-4) / 2)
+    lams, gs = [], []
+    lam = lam0
+    for it in range(max_inflow_iter):
+        progress.stage(f"inflow iteration {it + 1}: lambda = {lam:.6f}")
+        blades, ct = _solve_all(case, h, lam, guesses)
+        g = _inflow_residual(case, lam, ct)
+        if abs(g) < tol_inflow:
+            return RotorResponse(case, h, lam, ct, blades)
+        lams.append(lam)
+        gs.append(g)
+        if len(lams) == 1:
+            lam = lam - g  # fixed-point step, then secant
+        else:
+            slope = (gs[-1] - gs[-2]) / (lams[-1] - lams[-2])
+            lam = lams[-1] - gs[-1] / slope if slope != 0 else lams[-1] - gs[-1]
+    raise ConvergenceError("uniform inflow (momentum theory)", abs(gs[-1]), f"{max_inflow_iter} secant iterations")
+
+
+def harmonic_change(coarse: RotorResponse, fine: RotorResponse) -> float:
+    """Largest relative change of the hub-load harmonics (up to 2N+1) and of C_T."""
+    a, b = coarse.hub_harmonics(), fine.hub_harmonics()
+    worst = abs(coarse.ct - fine.ct) / abs(fine.ct) if fine.ct else 0.0
+    for key in a:
+        n = min(len(a[key]), len(b[key]))
+        ref = max(np.max(np.abs(b[key][:n])), 1e-12)
+        worst = max(worst, float(np.max(np.abs(a[key][:n] - b[key][:n])) / ref))
+    return worst
+
+
+def solve_checked(case: Case, progress: Progress | None = None) -> RotorResponse:
+    """:func:`solve_periodic` with the harmonic count checked against H + 2."""
+    progress = progress or Progress(False)
+    progress.stage(f"periodic response, H = {case.harmonics}")
+    base = solve_periodic(case, progress=progress)
+    progress.stage(f"harmonic check, H = {case.harmonics + 2}")
+    finer = solve_periodic(case, harmonics=case.harmonics + 2, progress=progress)
+    base.harmonic_change = harmonic_change(base, finer)
+    return base

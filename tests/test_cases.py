@@ -1,0 +1,83 @@
+"""Case files: the shipped paper cases and the errors of bad ones."""
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from symrotor.cases import load_case
+from symrotor.errors import InputError
+
+# The paper's Table 4 controls (deg) and Table 3 shaft angle, carried by the shipped cases.
+TABLE4 = {
+    ("rotor2", 0.05): (15.0, 0.26, -1.32), ("rotor2", 0.10): (15.0, 0.54, -2.70),
+    ("rotor2", 0.15): (15.0, 0.87, -4.70), ("rotor4", 0.05): (9.70, 0.26, -1.32),
+    ("rotor4", 0.10): (10.2, 0.54, -2.70), ("rotor4", 0.15): (10.8, 0.85, -4.17),
+}
+
+
+def shipped(models_dir):
+    return sorted((models_dir / "cases").glob("*.toml"))
+
+
+def test_shipped_cases_load_and_carry_table4(models_dir):
+    files = shipped(models_dir)
+    assert len(files) == 12
+    for f in files:
+        case = load_case(f)
+        key = (f.stem.split("_")[0], round(case.mu, 2))
+        expected = TABLE4[key]
+        got = tuple(math.degrees(getattr(case.controls, k)) for k in ("theta0", "theta1c", "theta1s"))
+        assert got == pytest.approx(expected), f
+        assert math.degrees(case.shaft_angle) == pytest.approx(3.0)
+        if "asym" in f.stem:
+            assert case.rotor.blades[0].lift_slope == pytest.approx(1.025 * case.rotor.blades[1].lift_slope)
+        if "gust" in f.stem:
+            assert case.gust.direction in f.stem and case.gust.length == pytest.approx(25 * 4.5)
+
+
+def _case_text(models_dir):
+    return (models_dir / "cases" / "rotor4_mu010.toml").read_text()
+
+
+@pytest.mark.parametrize("edit, field, words", [
+    (("\nmu = 0.10", "\nmu = 0.9"), "flight.mu", "[0, 0.5]"),
+    (("\nmu = 0.10", "\nspeed = 0.1"), "flight.speed", "unknown key"),
+    (('model = "momentum"', 'model = "fixed"'), "inflow.lambda", "missing"),
+    (('model = "momentum"', 'model = "vortex"'), "inflow.model", "'momentum', 'fixed'"),
+    (('rotor = "../rotor_4blade.toml"', 'rotor = "../nope.toml"'), "rotor", "not found"),
+    (("[controls]", "[controls]\ntheta2c_deg = 1.0"), "controls.theta2c_deg", "unknown key"),
+    (("[inflow]", '[gust]\ndirection = "sideways"\namplitude = 1.0\nonset = 0.0\nlength = 10.0\n[inflow]'),
+     "gust.direction", "'vertical', 'horizontal'"),
+    (("[inflow]", "[[overrides]]\nblade = 7\n[inflow]"), "overrides[0].blade", "[1, 4]"),
+])
+def test_bad_case_files(models_dir, tmp_path, edit, field, words):
+    text = _case_text(models_dir)
+    assert edit[0] in text
+    path = tmp_path / "case.toml"
+    path.write_text(text.replace(*edit, 1).replace("../rotor_4blade.toml", str(models_dir / "rotor_4blade.toml"))
+                    if "nope" not in edit[1] else text.replace(*edit, 1))
+    with pytest.raises(InputError) as info:
+        load_case(path)
+    assert str(info.value).startswith(f"{path}: field '{field}': ")
+    assert words in str(info.value)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["rotor2_mu010", "rotor4_asym_mu015", "rotor4_gust_vertical_mu005"])
+def test_response_cli_on_shipped_cases(models_dir, name):
+    res = subprocess.run([sys.executable, "-m", "symrotor", "response", str(models_dir / "cases" / f"{name}.toml"),
+                          "--json"], capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    n = 2 if name.startswith("rotor2") else 4
+    assert set(out["hub_loads"]) == {"T", "H", "Y", "Mx", "My", "Q"}
+    assert len(out["hub_loads"]["T"]) == 2 * n + 2  # harmonics 0 .. 2N+1
+    assert len(out["blades"]) == n
+    assert out["harmonic_check"]["max_relative_change"] < 1e-3
+    assert out["gust_ignored"] == ("gust" in name)
+    # Thrust: C_T rho pi R^2 (Omega R)^2 equals the mean of T.
+    thrust = out["CT"] * 1.2365618623765364 * math.pi * 4.5**2 * (44.4 * 4.5) ** 2
+    assert out["hub_loads"]["T"][0]["amplitude"] == pytest.approx(thrust, rel=1e-9)
