@@ -362,6 +362,18 @@ class BladeModel:
             "dR_dqdd": ca.jacobian(r, self.qdd)})
 
     @cached_property
+    def sensitivities(self) -> ca.Function:
+        """``blade_residual_sens(...) -> (R, dR_dq, dR_dqd, dR_dqdd, dR_dpitch, dR_dflight)``.
+
+        The Jacobians a trim needs: also with respect to the pitch and the air velocity.
+        """
+        r = self.residual_expr
+        return self._function("blade_residual_sens", self.FULL_INPUTS, {
+            "R": r, "dR_dq": ca.jacobian(r, self.q), "dR_dqd": ca.jacobian(r, self.qd),
+            "dR_dqdd": ca.jacobian(r, self.qdd), "dR_dpitch": ca.jacobian(r, self.pitch),
+            "dR_dflight": ca.jacobian(r, self.flight)})
+
+    @cached_property
     def mass(self) -> ca.Function:
         """``blade_mass(q, pitch, p) -> M``: ``dR/dqdd`` of the structure in vacuum."""
         m = ca.jacobian(self.structural_residual_expr, self.qdd)

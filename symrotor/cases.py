@@ -60,7 +60,20 @@ SOLVER_FIELDS = {
     "harmonics": Field(int, "", 1, 40, required=False),
     "tolerance": Field(float, "", 0.0, 1e-3, low_open=True, required=False, default=1e-10),
 }
-TOP_LEVEL = ("rotor", "flight", "controls", "inflow", "overrides", "gust", "solver")
+TRIM_FIELDS = {
+    "thrust": Field(str, "", choices=("gross_mass", "thrust", "CT", "none"), required=False, default="none"),
+    "gross_mass_kg": Field(float, "kg", 0.0, 20000.0, low_open=True, required=False),
+    "thrust_N": Field(float, "N", 0.0, 2e5, low_open=True, required=False),
+    "CT": Field(float, "", 0.0, 0.05, low_open=True, required=False),
+    "attitude": Field(str, "", choices=("zero_flapping", "zero_hub_moments", "given_moments", "none"),
+                      required=False, default="none"),
+    "Mx_Nm": Field(float, "N m", required=False, default=0.0),
+    "My_Nm": Field(float, "N m", required=False, default=0.0),
+    "flat_plate_area_m2": Field(float, "m^2", 0.0, 20.0, low_open=True, required=False),
+    "objective": Field(str, "", choices=("least_control", "least_power"), required=False, default="least_control"),
+}
+TRIM_VALUE_KEY = {"gross_mass": "gross_mass_kg", "thrust": "thrust_N", "CT": "CT"}
+TOP_LEVEL = ("rotor", "flight", "controls", "inflow", "overrides", "gust", "solver", "trim")
 
 
 @dataclass(frozen=True)
@@ -107,6 +120,8 @@ class Case:
         Harmonics of the time-spectral periodic solution.
     tolerance : float
         Newton tolerance on the residual's infinity norm.
+    trim : object or None
+        The :class:`symrotor.trim.TrimSpec` of the case's ``[trim]`` table, if any.
     """
 
     source: str
@@ -119,6 +134,7 @@ class Case:
     gust: Gust | None
     harmonics: int
     tolerance: float
+    trim: object = None
 
     @property
     def flight_speed(self) -> float:
@@ -164,16 +180,41 @@ def load_case(path: str | Path) -> Case:
     rotor = parse_rotor(load_toml(rotor_path), str(rotor_path), overrides, source)
 
     flight = _table(source, raw, "flight", FLIGHT_FIELDS)
-    controls = _table(source, raw, "controls", CONTROL_FIELDS)
+    if "controls" in raw or "trim" not in raw:
+        controls = _table(source, raw, "controls", CONTROL_FIELDS)
+    else:  # a trimmed case may start from zero controls
+        controls = dict.fromkeys(CONTROL_FIELDS, 0.0)
     inflow = _table(source, raw, "inflow", INFLOW_FIELDS)
     if inflow["model"] == "fixed" and "lambda" not in inflow:
         raise InputError(source, "inflow.lambda", "missing: a fixed inflow needs lambda, in [-0.2, 0.3]")
     gust = _table(source, raw, "gust", GUST_FIELDS) if "gust" in raw else {}
+    trim = _trim_spec(source, raw) if "trim" in raw else None
     solver = _table(source, raw, "solver", SOLVER_FIELDS, required=False)
     harmonics = solver.get("harmonics", 2 * rotor.n_blades + 4)
     return Case(
         source=source, rotor=rotor, mu=flight["mu"], shaft_angle=math.radians(flight["shaft_angle_deg"]),
         controls=Controls(*(math.radians(controls[k]) for k in ("theta0_deg", "theta1c_deg", "theta1s_deg"))),
         inflow_model=inflow["model"], fixed_inflow=inflow.get("lambda"),
-        gust=Gust(**gust) if gust else None, harmonics=harmonics, tolerance=solver["tolerance"],
+        gust=Gust(**gust) if gust else None, harmonics=harmonics, tolerance=solver["tolerance"], trim=trim,
     )
+
+
+def _trim_spec(source: str, raw: dict):
+    """The TrimSpec of a ``[trim]`` table (controls named in ``fix`` keep their case values)."""
+    from .trim import CONTROL_NAMES, TrimSpec
+
+    table = dict(raw["trim"]) if isinstance(raw["trim"], dict) else raw["trim"]
+    fix = table.pop("fix", []) if isinstance(table, dict) else []
+    t = check_table(source, "trim", table, TRIM_FIELDS)
+    if not isinstance(fix, list) or any(f not in CONTROL_NAMES for f in fix):
+        raise InputError(source, "trim.fix", f"must be a list of control names from {CONTROL_NAMES}")
+    value = 0.0
+    if t["thrust"] != "none":
+        key = TRIM_VALUE_KEY[t["thrust"]]
+        if key not in t:
+            raise InputError(source, f"trim.{key}", f"missing: thrust = \"{t['thrust']}\" needs {key}")
+        value = t[key]
+    spec = TrimSpec(thrust=t["thrust"], value=value, attitude=t["attitude"], moments=(t["Mx_Nm"], t["My_Nm"]),
+                    flat_plate_area=t.get("flat_plate_area_m2"), fixed=tuple(fix), objective=t["objective"])
+    spec.check(source)
+    return spec

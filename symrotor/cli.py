@@ -113,6 +113,7 @@ def _response_parser(sub) -> None:
     p.add_argument("--no-check", action="store_true", help="skip the check with two more harmonics")
     p.add_argument("--contributions", action="store_true",
                    help="add each hub-load harmonic's split into blade-root-load harmonics")
+    p.add_argument("--state", default=None, help="use the controls and inflow of a state saved by 'symrotor trim --save'")
 
 
 def _harmonic_block(table: dict, scale: float = 1.0) -> dict:
@@ -158,13 +159,18 @@ def _run_response(args, progress: Progress) -> dict:
 
     from .cases import load_case
     from .response import solve_checked, solve_periodic
+    from .state import load_state
 
     case = load_case(args.case)
+    guesses = None
+    if args.state:
+        case, guesses = load_state(args.state, case)
     if args.harmonics is not None:
         h = _argument("--harmonics", args.harmonics, Field(int, "", 2 * case.rotor.n_blades + 1, 40))
         case = replace(case, harmonics=h)
     progress.stage(f"building the blade model ({case.rotor.discretisation.n_dof} coordinates)")
-    res = solve_periodic(case, progress=progress) if args.no_check else solve_checked(case, progress)
+    res = (solve_periodic(case, progress=progress, guesses=guesses) if args.no_check
+           else solve_checked(case, progress, guesses))
     out = {
         "case": args.case, "mu": case.mu, "shaft_angle_deg": math.degrees(case.shaft_angle),
         "controls": {k: math.degrees(getattr(case.controls, k[:-4])) for k in ("theta0_deg", "theta1c_deg", "theta1s_deg")},
@@ -201,7 +207,105 @@ def _print_response(out: dict) -> None:
         print(f"{n:>4} " + "".join(f"{loads[k][n]['amplitude']:>12.4g}" for k in loads))
 
 
+# -- trim -----------------------------------------------------------------------------
+def _trim_parser(sub) -> None:
+    p = sub.add_parser("trim", help="periodic trim of the rotor (IPOPT) to the case's [trim] targets")
+    p.add_argument("case", help="case file (TOML) with a [trim] table")
+    p.add_argument("--save", default=None, help="write the trimmed periodic state (JSON) for other commands")
+    p.add_argument("--compiled", action="store_true",
+                   help="run the NLP as compiled C code, cached on disk (the first run compiles for minutes)")
+
+
+def _run_trim(args, progress: Progress) -> dict:
+    from .cases import load_case
+    from .state import save_state
+    from .trim import solve_trim
+
+    case = load_case(args.case)
+    if case.trim is None:
+        raise InputError(args.case, "trim", "missing table: the case has no trim targets")
+    res = solve_trim(case, case.trim, progress, compiled=args.compiled)
+    out = {
+        "case": args.case, "mu": case.mu, "shaft_angle_deg": math.degrees(case.shaft_angle),
+        "theta0_deg": math.degrees(res.controls.theta0), "theta1c_deg": math.degrees(res.controls.theta1c),
+        "theta1s_deg": math.degrees(res.controls.theta1s), "inflow": res.inflow, "CT": res.targets["CT"],
+        "targets": res.targets, "iterations": res.iterations, "constraint_violation": res.constraint_violation,
+        "status": res.status, "solve_time_s": res.solve_time, "build_time_s": res.build_time,
+        "state": args.save,
+    }
+    summary = response_summary(res.response)
+    summary.pop("CT"), summary.pop("inflow")
+    out.update(summary)
+    if args.save:
+        save_state(args.save, args.case, res.controls, res.inflow, res.response)
+    return out
+
+
+def _print_trim(out: dict) -> None:
+    print(f"{out['case']}: trimmed in {out['iterations']} IPOPT iterations ({out['status']}), "
+          f"violation {out['constraint_violation']:.1e}, {out['solve_time_s']:.2f} s (+ {out['build_time_s']:.2f} s build)")
+    print(f"theta0 {out['theta0_deg']:.4f}  theta1c {out['theta1c_deg']:.4f}  theta1s {out['theta1s_deg']:.4f} deg  "
+          f"lambda {out['inflow']:.6f}  CT {out['CT']:.6f}")
+    t = out["targets"]
+    print(f"thrust {t['thrust_N']:.1f} N  H {t['H_N']:.1f} N  Y {t['Y_N']:.1f} N  Mx {t['Mx_Nm']:.1f}  My {t['My_Nm']:.1f}  "
+          f"Q {t['Q_Nm']:.1f} N m  tip beta1c {t['beta1c_tip_deg']:.4f}  beta1s {t['beta1s_tip_deg']:.4f} deg")
+    if out["state"]:
+        print(f"state written to {out['state']}")
+
+
+# -- stability ------------------------------------------------------------------------
+def _stability_parser(sub) -> None:
+    p = sub.add_parser("stability", help="Floquet stability of the blades about the (trimmed) periodic orbit")
+    p.add_argument("case", help="case file (TOML); trimmed first when it has a [trim] table")
+    p.add_argument("--steps", type=int, default=720, help="integration steps per revolution (default 720)")
+
+
+def _run_stability(args, progress: Progress) -> dict:
+    from .cases import load_case
+    from .gust import hub_air_velocity
+    from .response import _distinct, solve_periodic
+    from .stability import floquet_modes
+    from .trim import solve_trim
+
+    case = load_case(args.case)
+    steps = _argument("--steps", args.steps, Field(int, "", 90, 20000))
+    if case.trim is not None:
+        trimmed = solve_trim(case, case.trim, progress)
+        res, controls, lam = trimmed.response, trimmed.controls, trimmed.inflow
+    else:
+        res = solve_periodic(case, progress=progress)
+        controls, lam = case.controls, res.inflow
+    rotor = case.rotor
+    model = build_blade_model(rotor.discretisation)
+    flight = hub_air_velocity(case.mu, lam, case.shaft_angle, np.zeros(2), np.zeros(2), rotor.omega, rotor.radius)
+    blades = []
+    first = _distinct(rotor)
+    for i in sorted(set(first)):
+        progress.stage(f"Floquet analysis of blade {i + 1}")
+        modes = floquet_modes(model, rotor.parameters(i).vector(), res.blades[i].q, controls.pitch, flight, steps)
+        blades.append({"blade": i + 1, "same_as": [j + 1 for j, f in enumerate(first) if f == i], "modes": [
+            {"field": m.field, "frequency_per_rev": m.frequency, "frequency_hz": m.frequency * rotor.omega / (2 * math.pi),
+             "damping_ratio": m.damping_ratio, "decay_rate_1_per_s": m.decay * rotor.omega,
+             "multiplier_abs": abs(m.multiplier)} for m in modes]})
+    return {"case": args.case, "mu": case.mu, "trimmed": case.trim is not None,
+            "controls_deg": {k: math.degrees(getattr(controls, k)) for k in ("theta0", "theta1c", "theta1s")},
+            "inflow": lam, "steps": steps, "blades": blades}
+
+
+def _print_stability(out: dict) -> None:
+    c = out["controls_deg"]
+    print(f"{out['case']}: mu {out['mu']:.3f}, theta0 {c['theta0']:.3f}, theta1c {c['theta1c']:.3f}, "
+          f"theta1s {c['theta1s']:.3f} deg{' (trimmed)' if out['trimmed'] else ''}")
+    for b in out["blades"]:
+        print(f"blade {b['blade']} (and {b['same_as']}):  field     per rev      Hz   damping ratio   decay 1/s")
+        for m in b["modes"]:
+            print(f"   {m['field']:<10}{m['frequency_per_rev']:>10.4f}{m['frequency_hz']:>9.3f}"
+                  f"{m['damping_ratio']:>14.4f}{m['decay_rate_1_per_s']:>12.3f}")
+
+
 COMMANDS: dict[str, tuple[Callable, Callable, Callable]] = {
+    "stability": (_stability_parser, _run_stability, _print_stability),
+    "trim": (_trim_parser, _run_trim, _print_trim),
     "modes": (_modes_parser, _run_modes, _print_modes),
     "response": (_response_parser, _run_response, _print_response),
 }

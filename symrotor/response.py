@@ -247,7 +247,8 @@ def _inflow_residual(case: Case, lam: float, ct: float) -> float:
 
 
 def solve_periodic(case: Case, harmonics: int | None = None, progress: Progress | None = None,
-                   tol_inflow: float = 1e-10, max_inflow_iter: int = 30) -> RotorResponse:
+                   tol_inflow: float = 1e-10, max_inflow_iter: int = 30,
+                   guesses: dict | None = None) -> RotorResponse:
     """Periodic response of the rotor for the case's controls, with its inflow.
 
     Parameters
@@ -258,6 +259,8 @@ def solve_periodic(case: Case, harmonics: int | None = None, progress: Progress 
     progress : Progress, optional
     tol_inflow : float
         Tolerance on the momentum-equation residual.
+    guesses : dict, optional
+        Starting coordinates (K, n) by blade index.
 
     Raises
     ------
@@ -266,7 +269,7 @@ def solve_periodic(case: Case, harmonics: int | None = None, progress: Progress 
     """
     h = case.harmonics if harmonics is None else harmonics
     progress = progress or Progress(False)
-    guesses: dict = {}
+    guesses = dict(guesses or {})
     if case.inflow_model == "fixed":
         lam = case.fixed_inflow
         blades, ct = _solve_all(case, h, lam, guesses)
@@ -304,11 +307,11 @@ def harmonic_change(coarse: RotorResponse, fine: RotorResponse) -> float:
     return worst
 
 
-def solve_checked(case: Case, progress: Progress | None = None) -> RotorResponse:
+def solve_checked(case: Case, progress: Progress | None = None, guesses: dict | None = None) -> RotorResponse:
     """:func:`solve_periodic` with the harmonic count checked against H + 2."""
     progress = progress or Progress(False)
     progress.stage(f"periodic response, H = {case.harmonics}")
-    base = solve_periodic(case, progress=progress)
+    base = solve_periodic(case, progress=progress, guesses=guesses)
     progress.stage(f"harmonic check, H = {case.harmonics + 2}")
     finer = solve_periodic(case, harmonics=case.harmonics + 2, progress=progress)
     base.harmonic_change = harmonic_change(base, finer)

@@ -52,6 +52,9 @@ def _case_text(models_dir):
     (("[inflow]", '[gust]\ndirection = "sideways"\namplitude = 1.0\nonset = 0.0\nlength = 10.0\n[inflow]'),
      "gust.direction", "'vertical', 'horizontal'"),
     (("[inflow]", "[[overrides]]\nblade = 7\n[inflow]"), "overrides[0].blade", "[1, 4]"),
+    (('fix = ["theta0"]', 'fix = ["theta2"]'), "trim.fix", "control names"),
+    (('attitude = "zero_hub_moments"', 'thrust = "CT"'), "trim.CT", "missing"),
+    (('fix = ["theta0"]', 'fix = ["theta0"]\nthrust = "thrust"\nthrust_N = 2e4'), "trim", "over-determined"),
 ])
 def test_bad_case_files(models_dir, tmp_path, edit, field, words):
     text = _case_text(models_dir)

@@ -1,0 +1,148 @@
+"""Floquet stability of a blade about its periodic orbit.
+
+The perturbation equations ``M(psi) dq'' + C(psi) dq' + K(psi) dq = 0`` come from the exact
+Jacobians along the periodic solution. Their monodromy matrix (the state transition over
+one revolution) is built with the midpoint exponential (second-order Magnus) rule on a fine
+azimuth grid, which stays accurate for modes well above the step frequency. A Floquet
+multiplier ``rho = exp(lambda T)`` gives the decay rate ``Re(lambda) = ln|rho| / T``
+exactly, but the frequency only up to whole multiples of 1/rev: each multiplier's
+eigenvector is matched with an eigenvector of the azimuth-averaged system (the exact
+system in hover) and the multiple is chosen that brings its frequency closest to that
+mode's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import expm
+
+from .blade import BladeModel
+from .conventions import FIELDS
+from .harmonics import complex_harmonics, evaluate
+
+
+@dataclass(frozen=True)
+class FloquetMode:
+    """One mode of the periodic system.
+
+    Attributes
+    ----------
+    field : str
+        Dominant field of the eigenvector (largest share of the modal kinetic energy).
+    frequency : float
+        Frequency over the rotor speed (per rev).
+    decay : float
+        ``-Re(lambda)`` over the rotor speed (positive = damped).
+    damping_ratio : float
+        ``-Re(lambda) / |lambda|``.
+    multiplier : complex
+        The Floquet multiplier.
+    """
+
+    field: str
+    frequency: float
+    decay: float
+    damping_ratio: float
+    multiplier: complex
+
+
+def _first_order(m, c, k):
+    n = m.shape[0]
+    minv = np.linalg.inv(m)
+    return np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ c]])
+
+
+def system_matrices(model: BladeModel, p, q_samples: np.ndarray, pitch_fn, flight: np.ndarray,
+                    psi: np.ndarray, spin: float = 1.0) -> list[np.ndarray]:
+    """First-order system matrices ``A(psi)`` along a periodic solution.
+
+    Parameters
+    ----------
+    q_samples : numpy.ndarray
+        The periodic solution at its K collocation azimuths, (K, n).
+    pitch_fn : callable
+        ``psi -> (len(psi), 3)`` pitch and rates.
+    flight : numpy.ndarray
+        Air velocity input (6,), constant over the revolution.
+    psi : numpy.ndarray
+        Azimuths at which to evaluate ``A``.
+    """
+    k = q_samples.shape[0]
+    coeffs = complex_harmonics(q_samples, (k - 1) // 2)
+    n_h = coeffs.shape[0]
+    deriv = 1j * np.arange(n_h)[:, None] * spin
+    q = evaluate(coeffs, psi)
+    qd = evaluate(coeffs * deriv, psi)
+    qdd = evaluate(coeffs * deriv**2, psi)
+    jac = model.jacobians.map(len(psi))
+    flights = np.tile(flight, (len(psi), 1))
+    _, a, b, c = (np.asarray(x) for x in jac(q.T, qd.T, qdd.T, pitch_fn(psi).T, psi.reshape(1, -1), flights.T, p))
+    n = q.shape[1]
+    return [_first_order(c[:, i * n:(i + 1) * n], b[:, i * n:(i + 1) * n], a[:, i * n:(i + 1) * n])
+            for i in range(len(psi))]
+
+
+def monodromy(mats: list[np.ndarray], period: float) -> np.ndarray:
+    """State transition over one period from ``A`` at the midpoints of equal steps."""
+    h = period / len(mats)
+    phi = np.eye(mats[0].shape[0])
+    for a in mats:
+        phi = expm(a * h) @ phi
+    return phi
+
+
+def _shares(model: BladeModel, vec: np.ndarray, mass: np.ndarray) -> dict:
+    n = model.disc.n_dof
+    sl = model.disc.slices()
+    x = vec[:n]
+    parts = {f: float(np.real(np.conj(x[sl[f]]) @ mass[sl[f], sl[f]] @ x[sl[f]])) if x[sl[f]].size else 0.0
+             for f in FIELDS}
+    total = sum(parts.values()) or 1.0
+    return {f: v / total for f, v in parts.items()}
+
+
+def floquet_modes(model: BladeModel, p, q_samples: np.ndarray, pitch_fn, flight: np.ndarray,
+                  steps: int = 720, spin: float = 1.0) -> list[FloquetMode]:
+    """Floquet modes of a blade about its periodic orbit, sorted by frequency.
+
+    Parameters
+    ----------
+    model : BladeModel
+    p : numpy.ndarray
+        Blade parameters.
+    q_samples : numpy.ndarray
+        Periodic solution at its collocation azimuths (K, n).
+    pitch_fn : callable
+        ``psi -> (len(psi), 3)`` pitch and its rates per tau.
+    flight : numpy.ndarray
+        Constant air-velocity input (6,).
+    steps : int
+        Steps per revolution of the monodromy integration.
+    spin : float
+        Rotor speed over Omega_ref (the period is ``2 pi / spin`` in tau).
+    """
+    period = 2 * np.pi / spin
+    psi_mid = (np.arange(steps) + 0.5) * 2 * np.pi / steps
+    mats = system_matrices(model, p, q_samples, pitch_fn, flight, psi_mid, spin)
+    rho, vecs = np.linalg.eig(monodromy(mats, period))
+    lam_avg, vec_avg = np.linalg.eig(np.mean(mats, axis=0))
+    mass = np.asarray(model.jacobians(q_samples.mean(0), 0 * q_samples[0], 0 * q_samples[0],
+                                      pitch_fn(np.array([0.0]))[0], 0.0, flight, p)[3])
+    modes = []
+    for j in range(len(rho)):
+        v = vecs[:, j] / np.linalg.norm(vecs[:, j])
+        overlap = np.abs(vec_avg.conj().T @ v) / np.linalg.norm(vec_avg, axis=0)
+        ref = lam_avg[int(np.argmax(overlap))]
+        base = np.log(rho[j]) / period
+        m = np.round((ref.imag - base.imag) * period / (2 * np.pi))
+        lam = base + 1j * 2 * np.pi * m / period
+        if lam.imag < 0:  # keep one of each conjugate pair
+            continue
+        if abs(lam.imag) < 1e-9 and any(abs(md.multiplier - rho[j]) < 1e-12 for md in modes):
+            continue
+        shares = _shares(model, v, mass)
+        modes.append(FloquetMode(max(shares, key=shares.get), lam.imag / spin, -lam.real / spin,
+                                 float(-lam.real / abs(lam)) if abs(lam) else 0.0, complex(rho[j])))
+    return sorted(modes, key=lambda md: md.frequency)
