@@ -303,7 +303,97 @@ def _print_stability(out: dict) -> None:
                   f"{m['damping_ratio']:>14.4f}{m['decay_rate_1_per_s']:>12.3f}")
 
 
+# -- fuselage -------------------------------------------------------------------------
+def _fuselage_parser(sub) -> None:
+    p = sub.add_parser("fuselage", help="fuselage FE model: masses, natural frequencies, FRF, Nastran export")
+    p.add_argument("model", help="fuselage file (TOML)")
+    p.add_argument("--modes", type=int, default=30, help="number of modes, rigid-body modes included (default 30)")
+    p.add_argument("--frf", default=None, metavar="OUT:DIR,IN:DIR",
+                   help="accelerance sweep 0-60 Hz, e.g. port:z,hub:z (DIR one of x y z rx ry rz)")
+    p.add_argument("--damping", type=float, default=0.0, help="modal damping ratio of the FRF (default 0)")
+    p.add_argument("--plot", default=None, help="write the FRF magnitude (log scale) as PNG")
+    p.add_argument("--export-bdf", default=None, help="write the model as a Nastran SOL 103 bulk data file")
+
+
+def _frf_pair(model, text: str):
+    parts = text.split(",")
+    if len(parts) != 2 or any(p.count(":") != 1 for p in parts):
+        raise InputError("argument", "--frf", "must be OUT:DIR,IN:DIR, e.g. port:z,hub:z")
+    dofs = []
+    for p in parts:
+        point, direction = p.split(":")
+        if point not in model.points and point not in model.node_names:
+            raise InputError("argument", "--frf", f"unknown point or node '{point}'; points: {', '.join(model.points)}")
+        if direction not in ("x", "y", "z", "rx", "ry", "rz"):
+            raise InputError("argument", "--frf", f"direction '{direction}' must be one of x y z rx ry rz")
+        dofs.append(model.dof(point, direction))
+    return dofs
+
+
+def _run_fuselage(args, progress: Progress) -> dict:
+    from .fe.assembly import assemble
+    from .fe.frf import modal_frf, residual_flexibility
+    from .fe.modal import natural_modes
+    from .fe.model import load_fuselage
+
+    model = load_fuselage(args.model)
+    count = _argument("--modes", args.modes, Field(int, "", 7, model.n_dof))
+    zeta = _argument("--damping", args.damping, Field(float, "", 0.0, 1.0))
+    progress.stage(f"assembling {len(model.elements)} elements, {model.n_dof} DOFs")
+    stiff, mass = assemble(model)
+    progress.stage(f"{count} natural modes")
+    modes = natural_modes(stiff, mass, model.xyz, count)
+    groups = model.group_masses()
+    f = modes.frequencies_hz
+    out = {"model": args.model, "n_nodes": model.n_nodes, "n_elements": len(model.elements), "n_dof": model.n_dof,
+           "masses": {"total": sum(groups.values()), "groups": groups},
+           "rigid_body_modes": modes.n_rigid, "frequencies_hz": f.tolist(),
+           "elastic_modes_below_60_hz": int(np.sum((f > 0) & (f < 60))) if count > 6 else None,
+           "points": {k: model.node_names[v] for k, v in model.points.items()}, "frf": None, "plot": None, "bdf": None}
+    if args.frf or args.plot:
+        text = args.frf or "port:z,hub:z"
+        o, i = _frf_pair(model, text)
+        progress.stage(f"FRF {text}, 0-60 Hz")
+        freq = np.linspace(0.0, 60.0, 1201)
+        # The FRF sums up to 100 modes and adds the residual flexibility of the rest.
+        frf_modes = modes if count >= 100 else natural_modes(stiff, mass, model.xyz, min(100, model.n_dof))
+        resid = residual_flexibility(stiff, mass, frf_modes, [o], [i])
+        h = modal_frf(frf_modes, [o], [i], 2 * np.pi * freq, zeta, residual=resid)[:, 0, 0]
+        out["frf"] = {"output": text.split(",")[0], "input": text.split(",")[1], "damping_ratio": zeta,
+                      "modes_used": len(frf_modes.omega), "residual_flexibility": True, "frequency_hz": freq.tolist(), "magnitude": np.abs(h).tolist(),
+                      "phase_deg": np.degrees(np.angle(h)).tolist(),
+                      "unit": "(m/s^2)/N" if text.split(",")[1].split(":")[1] in "xyz" else "(m/s^2)/(N m)"}
+        if args.plot:
+            from .plotting import frf_plot
+
+            frf_plot(freq, np.abs(h), args.plot, f"accelerance {text} ({model.source})", out["frf"]["unit"])
+            out["plot"] = args.plot
+    if args.export_bdf:
+        from .fe.nastran import export_bdf
+
+        export_bdf(model, args.export_bdf, n_modes=count)
+        out["bdf"] = args.export_bdf
+    return out
+
+
+def _print_fuselage(out: dict) -> None:
+    m = out["masses"]
+    print(f"{out['model']}: {out['n_nodes']} nodes, {out['n_elements']} elements, {out['n_dof']} DOFs")
+    print(f"mass {m['total']:.1f} kg: " + ", ".join(f"{k} {v:.1f}" for k, v in m["groups"].items()))
+    f = out["frequencies_hz"]
+    print(f"{out['rigid_body_modes']} rigid-body modes; elastic modes (Hz):")
+    el = f[out["rigid_body_modes"]:]
+    for i in range(0, len(el), 8):
+        print("  " + "".join(f"{v:8.2f}" for v in el[i:i + 8]))
+    if out["elastic_modes_below_60_hz"] is not None:
+        print(f"elastic modes below 60 Hz: {out['elastic_modes_below_60_hz']}")
+    for key, label in (("plot", "FRF plot"), ("bdf", "Nastran bulk data")):
+        if out[key]:
+            print(f"{label} written to {out[key]}")
+
+
 COMMANDS: dict[str, tuple[Callable, Callable, Callable]] = {
+    "fuselage": (_fuselage_parser, _run_fuselage, _print_fuselage),
     "stability": (_stability_parser, _run_stability, _print_stability),
     "trim": (_trim_parser, _run_trim, _print_trim),
     "modes": (_modes_parser, _run_modes, _print_modes),

@@ -1,4 +1,4 @@
-"""Figures: the fan (Campbell) diagram of a rotating blade."""
+"""Figures: the fan (Campbell) diagram of a rotating blade, FRF magnitudes."""
 
 from __future__ import annotations
 
@@ -57,6 +57,23 @@ def fan_plot(speeds: np.ndarray, modes: list, omega_ref: float, target: str | Pa
     ax.set_title(title or "Fan diagram (in vacuum)")
     ax.legend(loc="upper left", fontsize=8)
     ax.grid(alpha=0.3)
+    fig.tight_layout()
+    save_figure(fig, target, dpi=130)
+    plt.close(fig)
+
+
+def frf_plot(freq_hz: np.ndarray, magnitude: np.ndarray, target: str | Path, title: str, unit: str) -> None:
+    """Magnitude of a frequency response on a log scale against frequency (Hz), as PNG."""
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.semilogy(freq_hz, magnitude, lw=1.0)
+    rev = 44.4 / (2 * np.pi)
+    for n in (1, 2, 4):
+        ax.axvline(n * rev, color="0.7", ls=":", lw=0.8)
+        ax.annotate(f"{n}/rev", (n * rev, ax.get_ylim()[1]), fontsize=7, color="0.45", va="top")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel(f"|H| [{unit}]")
+    ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3, which="both")
     fig.tight_layout()
     save_figure(fig, target, dpi=130)
     plt.close(fig)
