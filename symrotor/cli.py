@@ -124,7 +124,7 @@ def response_summary(res) -> dict:
     """The JSON block of a periodic response (shared by ``response`` and ``trim``)."""
     import math as _m
 
-    from .harmonics import complex_harmonics
+    from .harmonics import padded_harmonics
 
     rotor = res.case.rotor
     n_max = res.n_max
@@ -133,9 +133,9 @@ def response_summary(res) -> dict:
     sl = model.disc.slices()
     for i, b in enumerate(res.blades):
         tip = {
-            "w_tip_over_R": as_list(complex_harmonics(b.q[:, sl["flap"]].sum(1), n_max)),
-            "v_tip_over_R": as_list(complex_harmonics(b.q[:, sl["lag"]].sum(1), n_max)),
-            "phi_tip_deg": as_list(complex_harmonics(b.q[:, sl["torsion"]].sum(1), n_max), 180 / _m.pi),
+            "w_tip_over_R": as_list(padded_harmonics(b.q[:, sl["flap"]].sum(1), n_max)),
+            "v_tip_over_R": as_list(padded_harmonics(b.q[:, sl["lag"]].sum(1), n_max)),
+            "phi_tip_deg": as_list(padded_harmonics(b.q[:, sl["torsion"]].sum(1), n_max), 180 / _m.pi),
         }
         blades.append({
             "blade": i + 1, "tip": tip,
@@ -331,7 +331,7 @@ def _frf_pair(model, text: str):
 
 
 def _run_fuselage(args, progress: Progress) -> dict:
-    from .fe.assembly import assemble
+    from .fe.assembly import assemble, reduce_to_active
     from .fe.frf import modal_frf, residual_flexibility
     from .fe.modal import natural_modes
     from .fe.model import load_fuselage
@@ -341,8 +341,12 @@ def _run_fuselage(args, progress: Progress) -> dict:
     zeta = _argument("--damping", args.damping, Field(float, "", 0.0, 1.0))
     progress.stage(f"assembling {len(model.elements)} elements, {model.n_dof} DOFs")
     stiff, mass = assemble(model)
+    keep = np.arange(model.n_dof)
+    if not model.free:
+        stiff, mass, keep = reduce_to_active(model, stiff, mass)
+        count = min(count, len(keep))
     progress.stage(f"{count} natural modes")
-    modes = natural_modes(stiff, mass, model.xyz, count)
+    modes = natural_modes(stiff, mass, model.xyz, count, free=model.free)
     groups = model.group_masses()
     f = modes.frequencies_hz
     out = {"model": args.model, "n_nodes": model.n_nodes, "n_elements": len(model.elements), "n_dof": model.n_dof,
@@ -352,15 +356,18 @@ def _run_fuselage(args, progress: Progress) -> dict:
            "points": {k: model.node_names[v] for k, v in model.points.items()}, "frf": None, "plot": None, "bdf": None}
     if args.frf or args.plot:
         text = args.frf or "port:z,hub:z"
-        o, i = _frf_pair(model, text)
+        pair = _frf_pair(model, text)
+        if not np.all(np.isin(pair, keep)):
+            raise InputError("argument", "--frf", "a DOF of the sweep is held by a support")
+        o, i = (int(v) for v in np.searchsorted(keep, pair))
         progress.stage(f"FRF {text}, 0-60 Hz")
         freq = np.linspace(0.0, 60.0, 1201)
         # The FRF sums up to 100 modes and adds the residual flexibility of the rest.
-        frf_modes = modes if count >= 100 else natural_modes(stiff, mass, model.xyz, min(100, model.n_dof))
-        resid = residual_flexibility(stiff, mass, frf_modes, [o], [i])
+        frf_modes = modes if count >= 100 else natural_modes(stiff, mass, model.xyz, min(100, len(keep)), free=model.free)
+        resid = residual_flexibility(stiff, mass, frf_modes, [o], [i]) if model.free else None
         h = modal_frf(frf_modes, [o], [i], 2 * np.pi * freq, zeta, residual=resid)[:, 0, 0]
         out["frf"] = {"output": text.split(",")[0], "input": text.split(",")[1], "damping_ratio": zeta,
-                      "modes_used": len(frf_modes.omega), "residual_flexibility": True, "frequency_hz": freq.tolist(), "magnitude": np.abs(h).tolist(),
+                      "modes_used": len(frf_modes.omega), "residual_flexibility": model.free, "frequency_hz": freq.tolist(), "magnitude": np.abs(h).tolist(),
                       "phase_deg": np.degrees(np.angle(h)).tolist(),
                       "unit": "(m/s^2)/N" if text.split(",")[1].split(":")[1] in "xyz" else "(m/s^2)/(N m)"}
         if args.plot:

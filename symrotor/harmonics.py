@@ -48,6 +48,15 @@ def complex_harmonics(samples: np.ndarray, n_max: int | None = None) -> np.ndarr
     return spec
 
 
+def padded_harmonics(samples: np.ndarray, n_max: int) -> np.ndarray:
+    """Harmonics 0..n_max of samples, zero above what the samples resolve (a steady signal)."""
+    samples = np.asarray(samples, dtype=float)
+    have = min(n_max, (samples.shape[0] - 1) // 2)
+    out = np.zeros((n_max + 1,) + samples.shape[1:], dtype=complex)
+    out[: have + 1] = complex_harmonics(samples, have)
+    return out
+
+
 def evaluate(coeffs: np.ndarray, psi: np.ndarray) -> np.ndarray:
     """Synthesize ``sum_n Re(F_n exp(i n psi))`` at azimuths ``psi`` (first axis of coeffs is n)."""
     n = np.arange(coeffs.shape[0])

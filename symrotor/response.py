@@ -26,7 +26,7 @@ from .blade import BladeModel, build_blade_model
 from .cases import Case
 from .errors import ConvergenceError
 from .gust import hub_air_velocity
-from .harmonics import collocation_points, complex_harmonics, differentiation_matrix
+from .harmonics import collocation_points, differentiation_matrix, padded_harmonics
 from .hubloads import COMPONENTS, contributions, hub_harmonics, paper_components
 from .io import Progress
 
@@ -70,7 +70,7 @@ class BladeResponse:
             force = self.force.copy()
             force[:, 1:] = self.modal_shear[:, 1:]  # tension stays from force summation
             comps = paper_components(force, self.modal_moment)
-        return {c: complex_harmonics(v, n_max) for c, v in comps.items()}
+        return {c: padded_harmonics(v, n_max) for c, v in comps.items()}
 
 
 @dataclass
@@ -103,17 +103,17 @@ class RotorResponse:
 
     @property
     def n_max(self) -> int:
-        """Highest harmonic reported: 2N + 1, or what the collocation resolves."""
-        return min(2 * self.case.rotor.n_blades + 1, self.harmonics)
+        """Highest harmonic reported: 2N + 1 (harmonics above H are zero)."""
+        return 2 * self.case.rotor.n_blades + 1
 
     def hub_harmonics(self, with_torsion: bool = True, method: str = "summation") -> dict[str, np.ndarray]:
         """Complex harmonics of T, H, Y (N) and Mx, My, Q (N m), 0..2N+1."""
-        roots = [b.root_harmonics(self.harmonics, method) for b in self.blades]
+        roots = [b.root_harmonics(max(self.harmonics, self.n_max + 1), method) for b in self.blades]
         return hub_harmonics(roots, self.case.rotor.root_offset, self.n_max, with_torsion)
 
     def hub_contributions(self, with_torsion: bool = True) -> dict:
         """Each hub-load harmonic split into blade-root-load harmonics (:func:`contributions`)."""
-        roots = [b.root_harmonics(self.harmonics) for b in self.blades]
+        roots = [b.root_harmonics(max(self.harmonics, self.n_max + 1)) for b in self.blades]
         return contributions(roots, self.case.rotor.root_offset, self.n_max, with_torsion)
 
 
@@ -246,6 +246,11 @@ def _inflow_residual(case: Case, lam: float, ct: float) -> float:
     return lam - case.mu * math.tan(case.shaft_angle) - ct / (2 * math.sqrt(case.mu**2 + lam**2))
 
 
+def is_steady(case: Case) -> bool:
+    """Hover without cyclic pitch: every blade's response is constant (one sample, H = 0)."""
+    return case.mu == 0 and case.controls.theta1c == 0 and case.controls.theta1s == 0
+
+
 def solve_periodic(case: Case, harmonics: int | None = None, progress: Progress | None = None,
                    tol_inflow: float = 1e-10, max_inflow_iter: int = 30,
                    guesses: dict | None = None) -> RotorResponse:
@@ -267,9 +272,9 @@ def solve_periodic(case: Case, harmonics: int | None = None, progress: Progress 
     ConvergenceError
         If a blade or the inflow iteration does not converge.
     """
-    h = case.harmonics if harmonics is None else harmonics
+    h = (0 if is_steady(case) else case.harmonics) if harmonics is None else harmonics
     progress = progress or Progress(False)
-    guesses = dict(guesses or {})
+    guesses = dict(guesses or {}) if h == case.harmonics or harmonics is not None else {}
     if case.inflow_model == "fixed":
         lam = case.fixed_inflow
         blades, ct = _solve_all(case, h, lam, guesses)

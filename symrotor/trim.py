@@ -159,9 +159,10 @@ class TrimProblem:
     """
 
     def __init__(self, case: Case, spec: TrimSpec, harmonics: int | None = None,
-                 compiled: bool = False, announce=None) -> None:
+                 compiled: bool = False, announce=None, max_iter: int = 200) -> None:
         spec.check(case.source)
         self.case, self.spec = case, spec
+        self.max_iter = max_iter
         self.h = case.harmonics if harmonics is None else harmonics
         t0 = time.perf_counter()
         self._build()
@@ -268,8 +269,8 @@ class TrimProblem:
                                                              totals["beta1c"], totals["beta1s"]])
         self.n_g = g.shape[0]
         self.n_x = x.shape[0]
-        self._opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": 1e-10,
-                      "ipopt.constr_viol_tol": 1e-10, "ipopt.max_iter": 200,
+        self._opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": 1e-10, "show_eval_warnings": False,
+                      "ipopt.constr_viol_tol": 1e-10, "ipopt.max_iter": self.max_iter,
                       "ipopt.hessian_approximation": "limited-memory", "ipopt.sb": "yes"}
         self.solver = ca.nlpsol("trim", "ipopt", {"x": xs, "p": mus, "f": obj * 1e-3, "g": g}, self._opts)
         self._scale = scale
@@ -320,7 +321,7 @@ class TrimProblem:
 
 
 def solve_trim(case: Case, spec: TrimSpec, progress: Progress | None = None,
-               harmonics: int | None = None, compiled: bool = False) -> TrimResult:
+               harmonics: int | None = None, compiled: bool = False, max_iter: int = 200) -> TrimResult:
     """Trim the rotor of ``case`` to ``spec`` from zero controls and zero deflection.
 
     With ``compiled=True`` the NLP runs as C code compiled once and cached on disk
@@ -336,7 +337,7 @@ def solve_trim(case: Case, spec: TrimSpec, progress: Progress | None = None,
     """
     progress = progress or Progress(False)
     progress.stage("building the trim NLP")
-    problem = TrimProblem(case, spec, harmonics, compiled, progress.stage)
+    problem = TrimProblem(case, spec, harmonics, compiled, progress.stage, max_iter)
     t0 = time.perf_counter()
     progress.stage(f"IPOPT from zero controls at mu = {case.mu:g}")
     x, info = problem.solve(case.mu)

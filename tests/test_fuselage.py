@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from symrotor.errors import InputError
-from symrotor.fe.assembly import assemble
+from symrotor.fe.assembly import assemble, reduce_to_active
 from symrotor.fe.beam import Section, element_matrices
 from symrotor.fe.frf import direct_frf, modal_frf, residual_flexibility
 from symrotor.fe.modal import natural_modes, rigid_body_shapes
@@ -32,10 +32,10 @@ def _beam_raw(n_el, length=2.0, axis=(1.0, 0.0, 0.0), timoshenko=False, d=D):
 
 
 def _cantilever_frequencies(raw, count):
+    raw = dict(raw, supports=[{"node": "n0"}])  # clamp node 0 (all six DOFs)
     model = parse_fuselage(raw, "beam")
-    k, m = assemble(model)
-    free = np.arange(6, model.n_dof)  # clamp node 0
-    k, m = k[free][:, free], m[free][:, free]
+    assert not model.free and len(model.active_dofs()) == model.n_dof - 6
+    k, m, _ = reduce_to_active(model, *assemble(model))
     modes = natural_modes(k, m, model.xyz[1:], count, free=False)
     return modes.omega, model
 
@@ -189,6 +189,7 @@ def _bad(models_dir, tmp_path, edit):
     (lambda r: r["masses"][0].update(node="tailplane"), "masses[0].node", "unknown node or point"),
     (lambda r: r["materials"]["aluminium"].update(E=-1.0), "materials.aluminium.E", "(0, inf) Pa"),
     (lambda r: r.update(wings=1), "wings", "unknown table"),
+    (lambda r: r.update(supports=[{"node": "hub", "dofs": ["z", "w"]}]), "supports[0].dofs", "list of x, y, z"),
 ])
 def test_bad_fuselage_files(models_dir, tmp_path, edit, field, words):
     raw = _bad(models_dir, tmp_path, edit)
@@ -230,3 +231,28 @@ def test_fuselage_command(models_dir, tmp_path):
     bad = subprocess.run([sys.executable, "-m", "symrotor", "fuselage", str(models_dir / "fuselage_truss.toml"),
                           "--frf", "cockpit:z,hub:z"], capture_output=True, text=True)
     assert bad.returncode == 2 and "unknown point or node 'cockpit'" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_fuselage_command_with_supports(tmp_path):
+    # A clamped aluminium tube listed explicitly: the command finds no rigid-body modes and
+    # the first bending frequency of Euler-Bernoulli, (1.8751)^2 sqrt(EI / (rho A L^4)).
+    raw = _beam_raw(30, 2.0)
+    lines = ['[materials.al]', f'E = {E}', f'G = {G}', f'density = {RHO}', '[sections.tube]',
+             'material = "al"', f'outer_diameter = {D}', f'wall = {T}', '[points]']
+    lines += [f'{k} = "{v}"' for k, v in raw["points"].items()]
+    for n in raw["nodes"]:
+        lines += ["[[nodes]]", f'name = "{n["name"]}"', f"xyz = {list(map(float, n['xyz']))}"]
+    for e in raw["elements"]:
+        lines += ["[[elements]]", f'nodes = {json.dumps(e["nodes"])}', 'section = "tube"']
+    lines += ["[[supports]]", 'node = "n0"']
+    path = tmp_path / "beam.toml"
+    path.write_text("\n".join(lines) + "\n")
+    res = subprocess.run([sys.executable, "-m", "symrotor", "fuselage", str(path), "--modes", "8",
+                          "--frf", "end_plate:z,end_plate:z", "--json"], capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    sec = Section.tube(D, T, E, G, RHO)
+    first = clamped_free_root(1) ** 2 * np.sqrt(E * sec.iy / (RHO * sec.area * 2.0**4)) / (2 * np.pi)
+    assert out["rigid_body_modes"] == 0
+    assert out["frequencies_hz"][0] == pytest.approx(first, rel=1e-3)
+    assert out["frf"]["residual_flexibility"] is False

@@ -163,3 +163,19 @@ def test_shaft_tilt_projects_the_free_stream():
     up = hub_air_velocity(0.0, 0.0, a, np.array([0.0, 2.0]), np.zeros(2), 44.4, 4.5)
     assert up[0] * 44.4 * 4.5 == pytest.approx(2.0 * math.sin(a))
     assert up[2] * 44.4 * 4.5 == pytest.approx(2.0 * math.cos(a))
+
+
+def test_hover_is_a_steady_solution():
+    # Hover without cyclic pitch: one sample (H = 0) gives the same rotor as H = 4, and an
+    # asymmetric rotor's constant blade loads still give the fixed-frame 1/rev moments.
+    raw = rotor_raw(model=SMALL_MODEL)
+    case = make_case(raw, mu=0.0, controls_deg=(8.0, 0, 0), harmonics=4,
+                     overrides=[{"blade": 1, "scale": {"lift_slope": 1.05}}])
+    steady, periodic = solve_periodic(case), solve_periodic(case, harmonics=4)
+    assert steady.harmonics == 0 and len(steady.blades[0].psi) == 1
+    assert steady.ct == pytest.approx(periodic.ct, rel=1e-10)
+    a, b = steady.hub_harmonics(), periodic.hub_harmonics()
+    assert len(a["T"]) == 2 * 4 + 2
+    for key in a:
+        assert a[key] == pytest.approx(b[key], rel=1e-8, abs=1e-8 * np.max(np.abs(b[key])))
+    assert abs(a["Mx"][1]) > 1.0  # N m: the stronger blade's lift tilts the hub moment at 1/rev

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from symrotor.blade import build_blade_model
-from symrotor.errors import InputError
+from symrotor.errors import ConvergenceError, InputError
 from symrotor.gust import hub_air_velocity
 from symrotor.response import solve_periodic
 from symrotor.stability import floquet_modes
@@ -44,6 +44,15 @@ def test_zero_flapping_trim_flattens_the_tip_path():
     tip = np.array([model.tip_deflection(q)["w_tip_over_R"] for q in trim.response.blades[0].q])
     psi = trim.response.blades[0].psi
     assert abs(np.mean(tip * np.cos(psi))) < 1e-8 and abs(np.mean(tip * np.sin(psi))) < 1e-8
+
+
+def test_failed_trim_says_status_and_violation():
+    case = make_case(rotor_raw(model=SMALL_MODEL), mu=0.1, harmonics=2)
+    with pytest.raises(ConvergenceError) as info:
+        solve_trim(case, TrimSpec("CT", 0.006, "zero_flapping"), max_iter=1)
+    msg = str(info.value)
+    assert msg.startswith("trim did not converge: residual ") and "IPOPT status Maximum_Iterations_Exceeded" in msg
+    assert info.value.residual > 1e-6
 
 
 def test_over_determined_trim_is_refused():

@@ -36,3 +36,9 @@ def assemble(model: FuselageModel) -> tuple[csc_matrix, csc_matrix]:
     lump = coo_matrix((lump_v, (lump_r, lump_r)), shape=(n, n))
     mass = (coo_matrix((mval.ravel(), (rows.ravel(), cols.ravel())), shape=(n, n)) + lump).tocsc()
     return stiff, mass
+
+
+def reduce_to_active(model: FuselageModel, stiff: csc_matrix, mass: csc_matrix) -> tuple[csc_matrix, csc_matrix, np.ndarray]:
+    """Remove the supported DOFs; return K, M and the global index of each kept DOF."""
+    keep = model.active_dofs()
+    return stiff[keep][:, keep].tocsc(), mass[keep][:, keep].tocsc(), keep

@@ -4,7 +4,8 @@ A fuselage file (TOML, keys in ``docs/fuselage.md``) lists ``[materials]`` and
 ``[sections]`` (tubes), and then either explicit ``[[nodes]]``, ``[[elements]]`` or a
 ``[truss]`` table from which :func:`build_truss` generates the light-helicopter truss, or
 both. ``[[masses]]`` are lumped masses (with optional rotary inertia) at nodes or named
-points, ``[points]`` names nodes, ``[structure] mass`` sets the total mass of the beam
+points, ``[points]`` names nodes, optional ``[[supports]]`` hold DOFs of nodes (free-free by
+default), ``[structure] mass`` sets the total mass of the beam
 elements: their material density is scaled to it, so that the truss carries the mass of
 the skins, frames and fittings it stands for. Validation names the file and the field of
 the first problem: unknown keys or names, missing sections, zero-length elements,
@@ -77,6 +78,16 @@ class FuselageModel:
     elements: list
     masses: list
     points: dict = field(default_factory=dict)
+    supports: list = field(default_factory=list)
+
+    @property
+    def free(self) -> bool:
+        """True without supports: a free-free airframe with six rigid-body modes."""
+        return not self.supports
+
+    def active_dofs(self) -> np.ndarray:
+        """Global DOFs that are not held by a support."""
+        return np.setdiff1d(np.arange(self.n_dof), np.array(self.supports, dtype=int))
 
     @property
     def n_nodes(self) -> int:
@@ -333,7 +344,18 @@ def parse_fuselage(raw: dict, source: str) -> FuselageModel:
         if np.any(inertia < 0):
             raise InputError(source, f"masses[{k}].inertia", "must be >= 0 kg m^2")
         masses.append(LumpedMass(node, float(m["mass"]), inertia, m["group"]))
-    model = FuselageModel(source, names, xyz, sections, elements, masses, points)
+    supports = []
+    for k, sp in enumerate(raw.get("supports", [])):
+        check_table(source, f"supports[{k}]", {kk: v for kk, v in sp.items() if kk != "dofs"}, {"node": Field(str)}, ("dofs",))
+        node = points.get(sp["node"], index.get(sp["node"]))
+        if node is None:
+            raise InputError(source, f"supports[{k}].node", f"unknown node or point '{sp['node']}'")
+        dirs = ("x", "y", "z", "rx", "ry", "rz")
+        held = sp.get("dofs", list(dirs))
+        if not isinstance(held, list) or any(d not in dirs for d in held):
+            raise InputError(source, f"supports[{k}].dofs", "must be a list of x, y, z, rx, ry, rz")
+        supports += [6 * node + dirs.index(d) for d in held]
+    model = FuselageModel(source, names, xyz, sections, elements, masses, points, sorted(set(supports)))
     _check_connectivity(model)
     structure = check_table(source, "structure", raw.get("structure", {}), {"mass": Field(float, "kg", **POS, required=False)})
     if "mass" in structure:
