@@ -399,7 +399,96 @@ def _print_fuselage(out: dict) -> None:
             print(f"{label} written to {out[key]}")
 
 
+# -- simulate -------------------------------------------------------------------------
+def _simulate_parser(sub) -> None:
+    p = sub.add_parser("simulate", help="implicit Newmark time march of the rotor (sudden or trimmed start, gusts)")
+    p.add_argument("case", help="case file (TOML)")
+    length = p.add_mutually_exclusive_group()
+    length.add_argument("--revs", type=float, default=None, help="revolutions to march (default 10)")
+    length.add_argument("--duration", type=float, default=None, help="seconds to march")
+    p.add_argument("--start", choices=("rest", "trim"), default="rest",
+                   help="rest: rotor at speed, blades at rest (the paper's sudden start); trim: the periodic state")
+    p.add_argument("--state", default=None, help="start from a state saved by 'symrotor trim --save' (implies --start trim)")
+    p.add_argument("--dpsi-deg", type=float, default=2.0, help="step, deg of azimuth (default 2)")
+    p.add_argument("--scheme", choices=("newmark", "hht", "paper"), default="newmark",
+                   help="newmark (beta 1/4, gamma 1/2), hht (alpha -0.1) or the paper's explicit-RHS scheme")
+    p.add_argument("--inflow", choices=("fixed", "quasi_static"), default="fixed", help="inflow during the march")
+    p.add_argument("--gust-clock", type=float, default=0.0,
+                   help="time of the march start on the gust's clock, s (e.g. 99 to start 1 s before a gust at 100 s)")
+    p.add_argument("--out", required=True, help="directory for the histories (npz, CSV)")
+    p.add_argument("--compiled", action="store_true",
+                   help="evaluate the blade Jacobians as compiled C code, cached on disk (first run compiles)")
+
+
+def _run_simulate(args, progress: Progress) -> dict:
+    from .cases import load_case
+    from .march import march, periodic_start
+    from .newmark import Scheme
+    from .response import solve_periodic
+    from .simio import write_march
+    from .state import load_state
+    from .trim import solve_trim
+
+    case = load_case(args.case)
+    rotor = case.rotor
+    dpsi = _argument("--dpsi-deg", args.dpsi_deg, Field(float, "deg", 0.0, 30.0, low_open=True))
+    if args.duration is not None:
+        revs = _argument("--duration", args.duration, Field(float, "s", 0.0, 1e4, low_open=True)) * rotor.omega / (2 * math.pi)
+    else:
+        revs = _argument("--revs", 10.0 if args.revs is None else args.revs, Field(float, "", 0.0, 1e5, low_open=True))
+    start, lam = None, None
+    if args.state or args.start == "trim":
+        if args.state:  # the state's controls and inflow
+            case, guesses = load_state(args.state, case)
+            per = solve_periodic(case, guesses=guesses)
+        elif case.trim is not None:
+            trimmed = solve_trim(case, case.trim, progress)
+            per, case = trimmed.response, case.replace_controls(trimmed.controls)
+        else:
+            per = solve_periodic(case, progress=progress)
+        start, lam = periodic_start(per), per.inflow
+    else:
+        progress.stage("inflow of the periodic state (the march starts from rest with it)")
+        lam = solve_periodic(case, progress=progress).inflow
+    scheme = {"newmark": Scheme(), "hht": Scheme.hht(-0.1), "paper": Scheme()}[args.scheme]
+    progress.stage(f"marching {revs:g} revolutions in {dpsi:g} deg steps")
+    res = march(case, revs, dpsi, start=start, inflow=lam, inflow_mode=args.inflow, scheme=scheme,
+                method="paper" if args.scheme == "paper" else "implicit", gust_time_offset=args.gust_clock,
+                progress=progress.enabled, compiled=args.compiled)
+    files = write_march(args.out, res, case, build_blade_model(rotor.discretisation))
+    simulated = float(res.t[-1])
+    return {"case": args.case, "start": "trim" if start is not None else "rest", "scheme": args.scheme,
+            "inflow_mode": args.inflow, "dpsi_deg": dpsi, "steps": len(res.t) - 1,
+            "simulated_s": simulated, "wall_time_s": res.wall_time,
+            "realtime_ratio": simulated / res.wall_time if res.wall_time else None,
+            "newton_iterations_mean": float(np.mean(res.newton_iterations)) if len(res.newton_iterations) else 0.0,
+            "newton_iterations_max": int(np.max(res.newton_iterations)) if len(res.newton_iterations) else 0,
+            "completed": res.stopped is None, "stopped": res.stopped,
+            "final": {"t_s": simulated, "psi_deg": math.degrees(float(res.psi[-1])) % 360,
+                      "thrust_N": float(res.hub["T"][-1]), "inflow": float(res.inflow[-1]),
+                      "w_tip_over_R": [float(x) for x in _tips(case, res)[-1]]},
+            "files": files}
+
+
+def _tips(case, res):
+    model = build_blade_model(case.rotor.discretisation)
+    sl = model.disc.slices()["flap"]
+    return res.q[:, :, sl].sum(axis=2)
+
+
+def _print_simulate(out: dict) -> None:
+    print(f"{out['case']}: {out['steps']} steps of {out['dpsi_deg']:g} deg from {out['start']} ({out['scheme']}), "
+          f"{out['simulated_s']:.3f} s simulated in {out['wall_time_s']:.2f} s "
+          f"({out['realtime_ratio']:.2f} x real time), Newton iterations {out['newton_iterations_mean']:.2f} per step")
+    if not out["completed"]:
+        print(f"stopped early: {out['stopped']}")
+    f = out["final"]
+    print(f"final: thrust {f['thrust_N']:.1f} N, lambda {f['inflow']:.5f}, tip w/R " + ", ".join(f"{w:+.4f}" for w in f["w_tip_over_R"]))
+    print("files: " + ", ".join(out["files"].values()))
+
+
 COMMANDS: dict[str, tuple[Callable, Callable, Callable]] = {
+    "simulate": (_simulate_parser, _run_simulate, _print_simulate),
     "fuselage": (_fuselage_parser, _run_fuselage, _print_fuselage),
     "stability": (_stability_parser, _run_stability, _print_stability),
     "trim": (_trim_parser, _run_trim, _print_trim),

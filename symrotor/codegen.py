@@ -64,6 +64,47 @@ def cache_key(*parts: object) -> str:
     return h.hexdigest()[:20]
 
 
+def _library(name: str, key: str, generate, announce=None) -> tuple[Path | None, dict]:
+    """Build (once) the shared library ``name-key.so``; ``generate(filename)`` writes its C.
+
+    Returns the library path (None without a compiler) and
+    ``{"library", "cached", "generate_s", "compile_s"}``.
+    """
+    global _warned
+    cc = compiler()
+    if cc is None:
+        if not _warned:
+            print("symrotor: no C compiler found; using CasADi's virtual machine", file=sys.stderr)
+            _warned = True
+        return None, {"library": None, "cached": False, "generate_s": 0.0, "compile_s": 0.0}
+    directory = cache_dir()
+    directory.mkdir(parents=True, exist_ok=True)
+    lib = directory / f"{name}-{key}.so"
+    info = {"library": str(lib), "cached": lib.exists(), "generate_s": 0.0, "compile_s": 0.0}
+    if lib.exists():
+        return lib, info
+    with tempfile.TemporaryDirectory(dir=directory) as tmp:
+        src = Path(tmp) / f"{name}.c"
+        t0 = time.perf_counter()
+        if announce:
+            announce(f"generating C code for {name}")
+        cwd = os.getcwd()
+        os.chdir(tmp)  # CasADi's generators write to the working directory
+        try:
+            generate(src.name)
+        finally:
+            os.chdir(cwd)
+        info["generate_s"] = time.perf_counter() - t0
+        if announce:
+            announce(f"compiling {src.stat().st_size / 1e6:.0f} MB of C with {cc} {FLAGS[0]} (once)")
+        t0 = time.perf_counter()
+        out = Path(tmp) / "lib.so"
+        subprocess.run([cc, *FLAGS, str(src), "-o", str(out)], check=True, capture_output=True)
+        info["compile_s"] = time.perf_counter() - t0
+        os.replace(out, lib)  # atomic: a concurrent build of the same key is harmless
+    return lib, info
+
+
 def compiled_nlpsol(name: str, solver: ca.Function, key: str, opts: dict,
                     announce=None) -> tuple[ca.Function, dict]:
     """An IPOPT solver running compiled code for ``solver``'s NLP, built once per ``key``.
@@ -88,35 +129,15 @@ def compiled_nlpsol(name: str, solver: ca.Function, key: str, opts: dict,
     info : dict
         ``{"library", "cached", "generate_s", "compile_s"}`` (library None without compiler).
     """
-    global _warned
-    cc = compiler()
-    if cc is None:
-        if not _warned:
-            print("symrotor: no C compiler found; using CasADi's virtual machine", file=sys.stderr)
-            _warned = True
-        return solver, {"library": None, "cached": False, "generate_s": 0.0, "compile_s": 0.0}
-    directory = cache_dir()
-    directory.mkdir(parents=True, exist_ok=True)
-    lib = directory / f"{name}-{key}.so"
-    info = {"library": str(lib), "cached": lib.exists(), "generate_s": 0.0, "compile_s": 0.0}
-    if not lib.exists():
-        with tempfile.TemporaryDirectory(dir=directory) as tmp:
-            src = Path(tmp) / f"{name}.c"
-            t0 = time.perf_counter()
-            if announce:
-                announce(f"generating C code for {name}")
-            cwd = os.getcwd()
-            os.chdir(tmp)  # generate_dependencies writes to the working directory
-            try:
-                solver.generate_dependencies(src.name)
-            finally:
-                os.chdir(cwd)
-            info["generate_s"] = time.perf_counter() - t0
-            if announce:
-                announce(f"compiling {src.stat().st_size / 1e6:.0f} MB of C with {cc} {FLAGS[0]} (once)")
-            t0 = time.perf_counter()
-            out = Path(tmp) / "lib.so"
-            subprocess.run([cc, *FLAGS, str(src), "-o", str(out)], check=True, capture_output=True)
-            info["compile_s"] = time.perf_counter() - t0
-            os.replace(out, lib)
-    return ca.nlpsol(name, "ipopt", str(lib), opts), info
+    lib, info = _library(name, key, solver.generate_dependencies, announce)
+    return (solver if lib is None else ca.nlpsol(name, "ipopt", str(lib), opts)), info
+
+
+def compiled_function(fun: ca.Function, key: str, announce=None) -> tuple[ca.Function, dict]:
+    """``fun`` as compiled C code loaded from the cache (built once per ``key``).
+
+    Returns the compiled Function (or ``fun`` itself without a compiler) and the same
+    ``info`` as :func:`compiled_nlpsol`.
+    """
+    lib, info = _library(fun.name(), key, fun.generate, announce)
+    return (fun if lib is None else ca.external(fun.name(), str(lib))), info

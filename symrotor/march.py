@@ -1,0 +1,328 @@
+"""Time marching of the whole rotor: sudden start or trimmed start, gusts, hub-load histories.
+
+Every blade carries its own state; one mapped evaluation of the blade Jacobians serves all
+blades in each Newton iteration (:mod:`symrotor.newmark`). Two schemes:
+
+* ``implicit`` (default): Newmark or HHT on the full nonlinear residual with the exact
+  effective Jacobian;
+* ``paper``: the paper's scheme, Newmark on a constant linear part ``M, C, K`` (the
+  linearisation about the undeflected blade at the mean collective) with the remaining
+  nonlinear and time-varying terms evaluated explicitly at the last state: one linear
+  solve per step, no iteration.
+
+The inflow is held at its starting value, or follows the momentum law quasi-statically
+(``inflow="quasi_static"``: after each step, lambda solves the momentum equation for the
+instantaneous thrust). Gusts enter the air velocity at the hub with their rate.
+Root loads (force summation) and hub loads are evaluated after the march, in one mapped
+call per blade.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .blade import build_blade_model
+from .cases import Case
+from .errors import ConvergenceError
+from .gust import gust_components, hub_air_velocity
+from .harmonics import complex_harmonics, evaluate
+from .hubloads import fixed_frame, paper_components
+from .newmark import Scheme, newmark_step
+
+
+@dataclass
+class MarchResult:
+    """Time histories of a march.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Time, s (0 at the start of the march).
+    psi : numpy.ndarray
+        Azimuth of blade 1, rad.
+    q, v, a : numpy.ndarray
+        (n_steps + 1, n_blades, n) generalised coordinates and their rates per tau.
+    inflow : numpy.ndarray
+        lambda at each time.
+    force, moment : numpy.ndarray
+        Root loads of each blade on the hub, rotating frame, N and N m, (n_steps+1, n_blades, 3).
+    hub : dict
+        Hub loads T, H, Y (N), Mx, My, Q (N m) at each time.
+    newton_iterations : numpy.ndarray
+        Iterations of each step.
+    wall_time : float
+        s, the march alone.
+    stopped : str or None
+        Why the march stopped early (the message of the failure), None if it completed.
+    """
+
+    t: np.ndarray
+    psi: np.ndarray
+    q: np.ndarray
+    inflow: np.ndarray
+    v: np.ndarray = None
+    a: np.ndarray = None
+    force: np.ndarray = None
+    moment: np.ndarray = None
+    hub: dict = field(default_factory=dict)
+    newton_iterations: np.ndarray = None
+    wall_time: float = 0.0
+    stopped: str | None = None
+
+
+class RotorMarch:
+    """The march of one case: blade models, parameters and the air velocity in time.
+
+    Parameters
+    ----------
+    case : Case
+    inflow : float
+        Starting (and, with ``inflow_mode="fixed"``, constant) inflow ratio.
+    inflow_mode : str
+        ``"fixed"`` or ``"quasi_static"``.
+    gust_time_offset : float
+        Time of the march start on the gust's clock, s (the paper's gust arrives 100 s after
+        the sudden start; a march from the trimmed state may start shortly before it).
+    """
+
+    def __init__(self, case: Case, inflow: float, inflow_mode: str = "fixed", gust_time_offset: float = 0.0,
+                 compiled: bool = False, announce=None) -> None:
+        self.case, self.rotor = case, case.rotor
+        self.model = build_blade_model(case.rotor.discretisation)
+        self.nb, self.n = case.rotor.n_blades, self.model.disc.n_dof
+        self.p = np.stack([case.rotor.parameters(i).vector() for i in range(self.nb)], axis=1)
+        self.phase = 2 * np.pi * np.arange(self.nb) / self.nb
+        self.jac = self.model.jacobians.map(self.nb)
+        self.codegen = None
+        if compiled:
+            from .codegen import cache_key, compiled_function
+
+            key = cache_key("march", case.rotor.discretisation, self.nb)
+            self.jac, self.codegen = compiled_function(self.jac, key, announce)
+        self.lam = inflow
+        self.inflow_mode = inflow_mode
+        self.offset = gust_time_offset
+
+    def flight(self, t: float) -> np.ndarray:
+        """The air-velocity input at time ``t`` (s), same for every blade."""
+        case, rotor = self.case, self.rotor
+        vg, rate = (0.0, 0.0)
+        if case.gust is not None:
+            vg, rate = case.gust.velocity(t + self.offset, case.flight_speed)
+        g, gr = gust_components(case.gust, float(vg), float(rate))
+        return hub_air_velocity(case.mu, self.lam, case.shaft_angle, g, gr, rotor.omega, rotor.radius)
+
+    def pitch(self, psi_blades: np.ndarray) -> np.ndarray:
+        return self.case.controls.pitch(psi_blades)
+
+    def residual_fn(self, tau_to_t: float):
+        """``fun(q, v, a, tau)`` for all blades at once (batch axis = blade)."""
+        def fun(q, v, a, tau):
+            psi = tau + self.phase
+            flight = self.flight(tau * tau_to_t)
+            r, dq, dv, da = self.jac(q.T, v.T, a.T, self.pitch(psi).T, psi.reshape(1, -1), flight, self.p)
+            n = self.n
+            split = lambda m: np.asarray(m).reshape(n, self.nb, n).transpose(1, 0, 2)  # noqa: E731
+            return np.asarray(r).T, split(dq), split(dv), split(da)
+        return fun
+
+    def initial_acceleration(self, q, v, tau):
+        """Solve ``R(q, v, a) = 0`` for ``a`` (R is linear in the accelerations)."""
+        fun = self.residual_fn(1.0 / self.rotor.omega)
+        r, _, _, da = fun(q, v, np.zeros_like(q), tau)
+        return -np.linalg.solve(da, r[..., None])[..., 0]
+
+
+def periodic_start(response, tau: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Blade coordinates and rates at blade-1 azimuth ``tau`` from a periodic response."""
+    nb = len(response.blades)
+    qs, vs = [], []
+    for m, b in enumerate(response.blades):
+        c = complex_harmonics(b.q)
+        psi = np.array([tau + 2 * np.pi * m / nb])
+        deriv = 1j * np.arange(c.shape[0])[:, None]
+        qs.append(evaluate(c, psi)[0])
+        vs.append(evaluate(c * deriv, psi)[0])
+    return np.array(qs), np.array(vs)
+
+
+def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = None,
+          inflow: float | None = None, inflow_mode: str = "fixed", scheme: Scheme = Scheme(),
+          method: str = "implicit", tol: float = 1e-10, max_iter: int = 20, gust_time_offset: float = 0.0,
+          progress: bool = False, compiled: bool = False) -> MarchResult:
+    """March the rotor for ``revs`` revolutions in steps of ``dpsi_deg`` of azimuth.
+
+    Parameters
+    ----------
+    case : Case
+    revs : float
+        Revolutions to march.
+    dpsi_deg : float
+        Step, deg of azimuth.
+    start : tuple, optional
+        ``(q, v)`` of every blade, (n_blades, n) each; zero (sudden start, rotor at speed,
+        blades at rest) by default.
+    inflow : float
+        Inflow ratio at the start (required).
+    inflow_mode : str
+        ``"fixed"`` or ``"quasi_static"``.
+    scheme : Scheme
+    method : str
+        ``"implicit"`` or ``"paper"``.
+    tol, max_iter : float, int
+        Newton tolerance (residual infinity norm) and iteration cap.
+    progress : bool
+        Draw a progress bar on stderr.
+    compiled : bool
+        Evaluate the blade Jacobians as compiled C code cached on disk
+        (:mod:`symrotor.codegen`; the first run compiles for minutes).
+
+    Returns
+    -------
+    MarchResult
+        On a failed step the march stops, keeps what it computed and says why in ``stopped``.
+    """
+    if inflow is None:
+        raise ValueError("march needs the starting inflow")
+    rm = RotorMarch(case, inflow, inflow_mode, gust_time_offset, compiled)
+    h = math.radians(dpsi_deg)
+    steps = int(round(revs * 2 * np.pi / h))
+    tau_to_t = 1.0 / case.rotor.omega
+    q = np.zeros((rm.nb, rm.n)) if start is None else np.array(start[0], float)
+    v = np.zeros((rm.nb, rm.n)) if start is None else np.array(start[1], float)
+    a = rm.initial_acceleration(q, v, 0.0)
+    fun = rm.residual_fn(tau_to_t)
+    qs, vs, as_, lams, its = [q], [v], [a], [rm.lam], []
+    lin = _linear_part(rm) if method == "paper" else None
+    stopped = None
+    t0 = time.perf_counter()
+    for k in range(steps):
+        tau = k * h
+        try:
+            if method == "paper":
+                q, v, a = _paper_step(rm, fun, lin, q, v, a, tau, h, scheme)
+                its.append(0)
+            else:
+                q, v, a, info = newmark_step(fun, q, v, a, tau, h, scheme, tol, max_iter)
+                its.append(info.iterations)
+            if not np.all(np.isfinite(q)):
+                raise ConvergenceError(f"march at t = {(tau + h) * tau_to_t:.4f} s", float("inf"), "non-finite state")
+        except ConvergenceError as exc:
+            stopped = f"{exc} (step {k + 1} of {steps}, t = {(tau + h) * tau_to_t:.4f} s)"
+            break
+        if inflow_mode == "quasi_static":
+            rm.lam = _momentum_inflow(rm, q, v, a, tau + h)
+        qs.append(q), vs.append(v), as_.append(a), lams.append(rm.lam)
+        if progress and (k % 45 == 0 or k == steps - 1):
+            _bar(k + 1, steps)
+    wall = time.perf_counter() - t0
+    if progress:
+        sys.stderr.write("\n")
+    res = MarchResult(t=np.arange(len(qs)) * h * tau_to_t, psi=np.arange(len(qs)) * h, q=np.array(qs),
+                      inflow=np.array(lams), v=np.array(vs), a=np.array(as_), newton_iterations=np.array(its),
+                      wall_time=wall, stopped=stopped)
+    if scheme.alpha != 0 or method == "paper":
+        # HHT satisfies equilibrium at t_{n+1+alpha} and the paper's scheme only approximately:
+        # loads from (q, v, a) at t_{n+1} need the acceleration in equilibrium there.
+        res.a = _equilibrium_accelerations(rm, res)
+    _loads(rm, res, res.v, res.a)
+    return res
+
+
+def _bar(done: int, total: int) -> None:
+    width = 40
+    fill = int(width * done / total)
+    sys.stderr.write(f"\r  march [{'#' * fill}{'.' * (width - fill)}] {done}/{total} steps")
+    sys.stderr.flush()
+
+
+def _linear_part(rm: RotorMarch):
+    """Constant M, C, K of each blade: Jacobians about q = 0 at the mean collective, averaged in psi."""
+    psi = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    mats = []
+    for m in range(rm.nb):
+        jac = rm.model.jacobians.map(len(psi))
+        z = np.zeros((rm.n, len(psi)))
+        pitch = np.tile([rm.case.controls.theta0, 0.0, 0.0], (len(psi), 1)).T
+        flight = np.tile(rm.flight(0.0), (len(psi), 1)).T
+        _, dq, dv, da = (np.asarray(x) for x in jac(z, z, z, pitch, psi.reshape(1, -1), flight, rm.p[:, m]))
+        avg = lambda x: x.reshape(rm.n, len(psi), rm.n).mean(axis=1)  # noqa: E731
+        mats.append((avg(da), avg(dv), avg(dq)))
+    return mats
+
+
+def _paper_step(rm, fun, lin, q, v, a, tau, h, scheme):
+    """Newmark on the linear part with the nonlinear rest explicit at the last state."""
+    b, g = scheme.beta, scheme.gamma
+    r, _, _, _ = fun(q, v, a, tau + h)  # nonlinear and time-varying terms at the new time
+    q_pred = q + h * v + h * h * (0.5 - b) * a
+    v_pred = v + h * (1 - g) * a
+    new_a = np.empty_like(a)
+    for m, (mm, cc, kk) in enumerate(lin):
+        f = mm @ a[m] + cc @ v[m] + kk @ q[m] - r[m]  # f_hat = L(x_n) - R(x_n; t_{n+1})
+        lhs = mm + g * h * cc + b * h * h * kk
+        new_a[m] = np.linalg.solve(lhs, f - cc @ v_pred[m] - kk @ q_pred[m])
+    return q_pred + b * h * h * new_a, v_pred + g * h * new_a, new_a
+
+
+def _momentum_inflow(rm: RotorMarch, q, v, a, tau) -> float:
+    """Inflow ratio for the instantaneous thrust (momentum theory), by fixed-point iteration."""
+    case, rotor = rm.case, rm.rotor
+    psi = tau + rm.phase
+    loads = rm.model.root_loads.map(rm.nb)
+    f, _ = loads(q.T, v.T, a.T, rm.pitch(psi).T, psi.reshape(1, -1), rm.flight(tau / rotor.omega), rm.p)
+    thrust = float(np.sum(np.asarray(f)[2])) * rotor.force_scale()
+    ct = thrust / (rotor.air_density * math.pi * rotor.radius**2 * (rotor.omega * rotor.radius) ** 2)
+    lam = rm.lam
+    for _ in range(20):
+        lam = case.mu * math.tan(case.shaft_angle) + ct / (2 * math.sqrt(case.mu**2 + lam**2))
+    return lam
+
+
+def _flights(rm: RotorMarch, res: MarchResult) -> np.ndarray:
+    """The air-velocity input at every time of the march, (6, n_times)."""
+    keep_lam, out = rm.lam, []
+    for k in range(len(res.t)):
+        rm.lam = res.inflow[k]
+        out.append(rm.flight(res.t[k]))
+    rm.lam = keep_lam
+    return np.array(out).T
+
+
+def _equilibrium_accelerations(rm: RotorMarch, res: MarchResult) -> np.ndarray:
+    """Accelerations with R(q, v, a; t) = 0 at every stored time (R is linear in a)."""
+    nt = len(res.t)
+    jac = rm.model.jacobians.map(nt)
+    flights = _flights(rm, res)
+    out = np.empty_like(res.a)
+    for m in range(rm.nb):
+        psi = res.psi + rm.phase[m]
+        zero = np.zeros((rm.n, nt))
+        r, _, _, da = (np.asarray(x) for x in jac(res.q[:, m].T, res.v[:, m].T, zero, rm.pitch(psi).T,
+                                                    psi.reshape(1, -1), flights, rm.p[:, m]))
+        mass = da.reshape(rm.n, nt, rm.n).transpose(1, 0, 2)
+        out[:, m] = -np.linalg.solve(mass, r.T[..., None])[..., 0]
+    return out
+
+
+def _loads(rm: RotorMarch, res: MarchResult, v: np.ndarray, a: np.ndarray) -> None:
+    """Root loads of every blade and hub loads along the march (one mapped call per blade)."""
+    nt = len(res.t)
+    loads = rm.model.root_loads.map(nt)
+    rotor = rm.rotor
+    force = np.empty((nt, rm.nb, 3))
+    moment = np.empty_like(force)
+    flights = _flights(rm, res)
+    for m in range(rm.nb):
+        psi = res.psi + rm.phase[m]
+        f, mo = loads(res.q[:, m].T, v[:, m].T, a[:, m].T, rm.pitch(psi).T, psi.reshape(1, -1), flights, rm.p[:, m])
+        force[:, m] = np.asarray(f).T * rotor.force_scale()
+        moment[:, m] = np.asarray(mo).T * rotor.moment_scale()
+    res.force, res.moment = force, moment
+    comps = [paper_components(force[:, m], moment[:, m]) for m in range(rm.nb)]
+    res.hub = fixed_frame(comps, res.psi, rotor.root_offset)
