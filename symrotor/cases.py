@@ -32,6 +32,8 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from .errors import InputError
 from .gust import DIRECTIONS, Gust
 from .rotordata import RotorData, parse_rotor
@@ -86,8 +88,6 @@ class Controls:
 
     def pitch(self, psi, spin: float = 1.0):
         """``[theta, dtheta/dtau, d2theta/dtau2]`` at azimuths ``psi`` (rotor speed ratio ``spin``)."""
-        import numpy as np
-
         c, s = np.cos(psi), np.sin(psi)
         return np.stack([
             self.theta0 + self.theta1c * c + self.theta1s * s,

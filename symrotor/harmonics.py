@@ -21,7 +21,6 @@ def collocation_points(n_harmonics: int) -> np.ndarray:
 
 def differentiation_matrix(n_harmonics: int) -> np.ndarray:
     """Spectral d/dpsi on the ``2H + 1`` collocation points (exact for harmonics <= H)."""
-    k = 2 * n_harmonics + 1
     n = np.arange(-n_harmonics, n_harmonics + 1)
     psi = collocation_points(n_harmonics)
     basis = np.exp(1j * np.outer(psi, n))

@@ -27,7 +27,7 @@ from .cases import Case
 from .errors import ConvergenceError
 from .gust import hub_air_velocity
 from .harmonics import collocation_points, differentiation_matrix, padded_harmonics
-from .hubloads import COMPONENTS, contributions, hub_harmonics, paper_components
+from .hubloads import contributions, hub_harmonics, paper_components
 from .io import Progress
 
 

@@ -251,13 +251,12 @@ class TrimProblem:
         inflow_eq = lam - mu * math.tan(case.shaft_angle) - ct / (2 * ca.sqrt(mu**2 + lam**2))
         if case.inflow_model == "fixed":
             inflow_eq = lam - case.fixed_inflow
-        targets, scale = self._targets(totals, thrust, ct, fs, ms, mu, rho_ref)
+        targets = self._targets(totals, thrust, ct, fs, ms, mu, rho_ref)
         for name in spec.fixed:
             j = CONTROL_NAMES.index(name)
             targets.append(ctrl[j] - getattr(case.controls, name))
         xs, mus = ca.MX.sym("xs", x.shape[0]), ca.MX.sym("mus")
         small = ca.Function("trim_targets", [x, mu], [ca.vertcat(inflow_eq, *targets)])
-        self._small, self._colloc = small, colloc
         g = ca.vertcat(colloc(xs, mus), small(xs, mus))
         if spec.objective == "least_power":
             obj = totals["M"] * ms / (rho_ref * rotor.radius) * 1e3
@@ -273,7 +272,6 @@ class TrimProblem:
                       "ipopt.constr_viol_tol": 1e-10, "ipopt.max_iter": self.max_iter,
                       "ipopt.hessian_approximation": "limited-memory", "ipopt.sb": "yes"}
         self.solver = ca.nlpsol("trim", "ipopt", {"x": xs, "p": mus, "f": obj * 1e-3, "g": g}, self._opts)
-        self._scale = scale
 
     def _targets(self, totals, thrust, ct, fs, ms, mu, rho_ref):
         spec, case, rotor = self.spec, self.case, self.case.rotor
@@ -303,7 +301,7 @@ class TrimProblem:
             mx, my = spec.moments if spec.attitude == "given_moments" else (0.0, 0.0)
             out += [] if lateral_only else [(totals["My"] * ms - my) / ref_moment]
             out += [(totals["Mx"] * ms - mx) / ref_moment]
-        return out, (ref_force, ref_moment)
+        return out
 
     # -- solving -------------------------------------------------------------------
     def solve(self, mu: float, x0: np.ndarray | None = None) -> tuple[np.ndarray, dict]:

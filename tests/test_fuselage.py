@@ -1,6 +1,5 @@
 """Fuselage finite elements: beam closed forms, FRF identities, the shipped model, Nastran."""
 
-import copy
 import json
 import subprocess
 import sys
