@@ -1,0 +1,64 @@
+"""Preview of the paper's Tables 5 and 6: 1/rev and 4/rev vertical acceleration (in g) at
+the port and starboard cabin points of the 4-bladed rotor with one blade's lift slope
++2.5 %, at mu = 0.05 and 0.15 (Table 4 controls, momentum inflow), through the shipped
+fuselage truss (undamped, as in the paper): eq. (4), a_n = H_A(n Omega) F_n, with the six
+hub-load harmonics F_n = (H, Y, T, Mx, My, -Q) applied at the hub.
+
+Run: ``python studies/table05_06_cabin.py [--out DIR]``; writes ``table05_06_cabin.md``
+and ``.csv``.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from common import CASES, MODELS, markdown_table, write_csv
+from symrotor.cases import load_case
+from symrotor.conventions import G0
+from symrotor.fe.assembly import assemble
+from symrotor.fe.frf import modal_frf, residual_flexibility
+from symrotor.fe.modal import natural_modes
+from symrotor.fe.model import load_fuselage
+from symrotor.io import write_text
+from symrotor.response import solve_periodic
+
+# The paper's Tables 5 (mu = 0.05) and 6 (mu = 0.15): vertical acceleration, g.
+PAPER = {(0.05, 1): (0.01480, 0.0152), (0.05, 4): (0.0009, 0.0009),
+         (0.15, 1): (0.0144, 0.0143), (0.15, 4): (0.0321, 0.0324)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default="out")
+    out = Path(ap.parse_args().out)
+    fus = load_fuselage(MODELS / "fuselage_truss.toml")
+    stiff, mass = assemble(fus)
+    modes = natural_modes(stiff, mass, fus.xyz, 100)
+    outs = [fus.dof("port", "z"), fus.dof("starboard", "z")]
+    ins = [fus.dof("hub", d) for d in ("x", "y", "z", "rx", "ry", "rz")]
+    resid = residual_flexibility(stiff, mass, modes, outs, ins)
+    rows = []
+    for mu in (0.05, 0.15):
+        for name in ("asym", "sym"):
+            tag = f"rotor4_{'asym_' if name == 'asym' else ''}mu{int(mu * 100):03d}.toml"
+            case = load_case(CASES / tag)
+            hub = solve_periodic(case).hub_harmonics()
+            for n in (1, 4):
+                load = np.array([hub["H"][n], hub["Y"][n], hub["T"][n], hub["Mx"][n], hub["My"][n], -hub["Q"][n]])
+                h = modal_frf(modes, outs, ins, np.array([n * case.rotor.omega]), residual=resid)[0]
+                acc = np.abs(h @ load) / G0
+                paper = PAPER[(mu, n)] if name == "asym" else ("", "")
+                rows.append([mu, name, n, float(acc[0]), float(acc[1]), *paper])
+                print(f"mu {mu:.2f} {name:4s} {n}/rev: port {acc[0]:.5f} g, starboard {acc[1]:.5f} g  (paper {paper})", flush=True)
+    header = ["mu", "rotor", "n/rev", "port g (ours)", "starboard g (ours)", "port g (paper)", "starboard g (paper)"]
+    write_csv(out / "table05_06_cabin.csv", header, rows)
+    text = "## Vertical cabin acceleration (g), ours beside the paper's Tables 5-6\n\n" + markdown_table(header, rows, "{:.5f}") + "\n"
+    write_text(out / "table05_06_cabin.md", text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
