@@ -29,7 +29,7 @@ harmonics = 12                      # per blade, time-spectral
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -143,8 +143,6 @@ class Case:
 
     def replace_controls(self, controls: Controls) -> "Case":
         """A copy with other controls."""
-        from dataclasses import replace
-
         return replace(self, controls=controls)
 
 

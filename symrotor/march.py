@@ -98,6 +98,7 @@ class RotorMarch:
         self.p = np.stack([case.rotor.parameters(i).vector() for i in range(self.nb)], axis=1)
         self.phase = 2 * np.pi * np.arange(self.nb) / self.nb
         self.jac = self.model.jacobians.map(self.nb)
+        self.loads = self.model.root_loads.map(self.nb)
         self.codegen = None
         if compiled:
             from .codegen import cache_key, compiled_function
@@ -274,8 +275,7 @@ def _momentum_inflow(rm: RotorMarch, q, v, a, tau) -> float:
     """Inflow ratio for the instantaneous thrust (momentum theory), by fixed-point iteration."""
     case, rotor = rm.case, rm.rotor
     psi = tau + rm.phase
-    loads = rm.model.root_loads.map(rm.nb)
-    f, _ = loads(q.T, v.T, a.T, rm.pitch(psi).T, psi.reshape(1, -1), rm.flight(tau / rotor.omega), rm.p)
+    f, _ = rm.loads(q.T, v.T, a.T, rm.pitch(psi).T, psi.reshape(1, -1), rm.flight(tau / rotor.omega), rm.p)
     thrust = float(np.sum(np.asarray(f)[2])) * rotor.force_scale()
     ct = thrust / (rotor.air_density * math.pi * rotor.radius**2 * (rotor.omega * rotor.radius) ** 2)
     lam = rm.lam

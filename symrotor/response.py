@@ -274,7 +274,8 @@ def solve_periodic(case: Case, harmonics: int | None = None, progress: Progress 
     """
     h = (0 if is_steady(case) else case.harmonics) if harmonics is None else harmonics
     progress = progress or Progress(False)
-    guesses = dict(guesses or {}) if h == case.harmonics or harmonics is not None else {}
+    # Starting guesses only where they sample the same number of azimuths.
+    guesses = {i: g for i, g in (guesses or {}).items() if np.shape(g)[0] == 2 * h + 1}
     if case.inflow_model == "fixed":
         lam = case.fixed_inflow
         blades, ct = _solve_all(case, h, lam, guesses)

@@ -359,7 +359,7 @@ def solve_trim(case: Case, spec: TrimSpec, progress: Progress | None = None,
     guesses = {b: x[i * problem.n_q:(i + 1) * problem.n_q].reshape(problem.h * 2 + 1, -1)
                for i, b in enumerate(problem.blades)}
     response = solve_periodic(trimmed, guesses=guesses)
-    response.case = case
+    response.case = case.replace_controls(ctrl)  # the case as trimmed, with its own inflow model
     targets = {"thrust_N": float(thrust[0]), "CT": float(ct[0]), "H_N": float(force[0]), "Y_N": float(force[1]),
                "Mx_Nm": float(mx[0]), "My_Nm": float(my[0]), "Q_Nm": float(torque[0]),
                "beta1c_tip_deg": math.degrees(b1c[0]), "beta1s_tip_deg": math.degrees(b1s[0])}

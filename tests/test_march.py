@@ -176,3 +176,33 @@ def test_sudden_start_converges_to_the_periodic_state():
     c_per = complex_harmonics(per.blades[0].q[:, :2].sum(axis=1), 2)
     assert abs(c_march[1] - c_per[1]) < 5e-3 * abs(c_per[1])
     assert abs(c_march[0] - c_per[0]) < 5e-3 * abs(c_per[0])
+
+
+@pytest.fixture(scope="module")
+def periodic_small():
+    case = make_case(rotor_raw(model=SMALL_MODEL), mu=0.15, shaft_deg=3.0, controls_deg=(10.8, 0.85, -4.17), harmonics=8)
+    return case, solve_periodic(case)
+
+
+def test_paper_scheme_is_first_order(periodic_small):
+    # The paper's scheme evaluates the nonlinear terms one step late: the error of the mean
+    # roll moment halves when the step halves (first order), while the implicit scheme's
+    # is second order and far smaller at the same step.
+    case, per = periodic_small
+    ref = per.hub_harmonics()["Mx"][0].real
+
+    def error(dpsi, method):
+        res = march(case, 2, dpsi, start=periodic_start(per), inflow=per.inflow, method=method)
+        n = int(round(360 / dpsi))
+        return abs(complex_harmonics(res.hub["Mx"][n:2 * n], 2)[0].real / ref - 1)
+
+    e2, e1 = error(2.0, "paper"), error(1.0, "paper")
+    assert e2 / e1 == pytest.approx(2.0, abs=0.2)
+    assert error(2.0, "implicit") < 0.2 * e2
+
+
+def test_quasi_static_inflow_follows_the_momentum_law(periodic_small):
+    case, per = periodic_small
+    res = march(case, 1, 2.0, start=periodic_start(per), inflow=per.inflow, inflow_mode="quasi_static")
+    assert res.inflow.mean() == pytest.approx(per.inflow, rel=1e-4)
+    assert np.ptp(res.inflow) > 0  # it follows the 4/rev thrust

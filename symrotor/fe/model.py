@@ -14,7 +14,7 @@ disconnected parts, nodes without stiffness.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -365,8 +365,6 @@ def parse_fuselage(raw: dict, source: str) -> FuselageModel:
 
 
 def _scaled(s: Section, factor: float) -> Section:
-    from dataclasses import replace
-
     return replace(s, density=s.density * factor)
 
 
