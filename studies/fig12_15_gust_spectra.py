@@ -1,0 +1,88 @@
+"""Figs 12-15 of the paper: spectra of the port vertical acceleration of the 4-bladed
+rotor's airframe through a vertical (Figs 12-13) and a horizontal (front, Figs 14-15)
+1 - cos gust, at mu = 0.05 and 0.15.
+
+The trimmed rotor (Table 4 collective, zero hub moments) is marched from its periodic state
+at t = 99 s on the gust clock (the gust arrives 100 s after the sudden start), through the
+gust and 2 s beyond, in 2 deg steps with compiled code. The hub-load histories are Fourier
+transformed over the record and passed through the truss accelerance (eq. 4); the
+amplitude spectrum of the port vertical acceleration is drawn 0-60 Hz. The symmetric rotor
+without gust has only the 4/rev line (28.3 Hz) and its multiples.
+
+Run: ``python studies/fig12_15_gust_spectra.py [--out DIR]`` (the first run compiles the
+blade Jacobians, minutes); writes PNG and CSV per figure.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from common import CASES, MODELS, write_csv  # noqa: E402
+from symrotor.cases import load_case  # noqa: E402
+from symrotor.fe.assembly import assemble  # noqa: E402
+from symrotor.fe.frf import modal_frf, residual_flexibility  # noqa: E402
+from symrotor.fe.modal import natural_modes  # noqa: E402
+from symrotor.fe.model import load_fuselage  # noqa: E402
+from symrotor.io import save_figure  # noqa: E402
+from symrotor.march import march, periodic_start  # noqa: E402
+from symrotor.trim import solve_trim  # noqa: E402
+
+START = 99.0
+FIGURES = ((12, "vertical", 0.05), (13, "vertical", 0.15), (14, "horizontal", 0.05), (15, "horizontal", 0.15))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default="out")
+    out = Path(ap.parse_args().out)
+    fus = load_fuselage(MODELS / "fuselage_truss.toml")
+    stiff, mass = assemble(fus)
+    modes = natural_modes(stiff, mass, fus.xyz, 100)
+    outs = [fus.dof("port", "z")]
+    ins = [fus.dof("hub", d) for d in ("x", "y", "z", "rx", "ry", "rz")]
+    resid = residual_flexibility(stiff, mass, modes, outs, ins)
+    for fig_no, direction, mu in FIGURES:
+        tag = f"mu{int(mu * 100):03d}"
+        case = load_case(CASES / f"rotor4_gust_{direction}_{tag}.toml")
+        trim_case = load_case(CASES / f"rotor4_{tag}.toml")
+        trimmed = solve_trim(trim_case, trim_case.trim)
+        case = case.replace_controls(trimmed.controls)
+        duration = (case.gust.onset - START) + case.gust.duration(case.flight_speed) + 2.0
+        revs = duration * case.rotor.omega / (2 * np.pi)
+        res = march(case, revs, 2.0, start=periodic_start(trimmed.response), inflow=trimmed.inflow,
+                    gust_time_offset=START, compiled=True)
+        dt = res.t[1] - res.t[0]
+        loads = np.column_stack([res.hub[k] for k in ("H", "Y", "T", "Mx", "My")] + [-res.hub["Q"]])
+        loads = loads[:-1] - loads[:-1].mean(axis=0)  # whole revolutions; the static part is not vibration
+        spec = np.fft.rfft(loads, axis=0) * 2 / len(loads)
+        freq = np.fft.rfftfreq(len(loads), dt)
+        keep = (freq > 0) & (freq <= 60.0)
+        h = modal_frf(modes, outs, ins, 2 * np.pi * freq[keep], residual=resid)[:, 0, :]
+        acc = np.abs(np.einsum("fi,fi->f", h, spec[keep]))
+        fig, ax = plt.subplots(figsize=(8, 4))
+        ax.semilogy(freq[keep], acc, lw=0.8)
+        ax.axvline(4 * case.rotor.omega / (2 * np.pi), color="0.6", ls=":", lw=0.8)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel("port vertical acceleration [m/s^2]")
+        ax.set_title(f"Fig. {fig_no}: {direction} gust (V_g = {case.gust.amplitude:g} m/s), mu = {mu:.2f}", fontsize=10)
+        ax.grid(alpha=0.3, which="both")
+        fig.tight_layout()
+        save_figure(fig, out / f"fig{fig_no:02d}_gust_spectrum.png", dpi=130)
+        plt.close(fig)
+        write_csv(out / f"fig{fig_no:02d}_gust_spectrum.csv", ["frequency_hz", "port_z_m_s2"],
+                  [[f, a] for f, a in zip(freq[keep], acc)])
+        low = acc[freq[keep] < 20].max()
+        four = acc[np.argmin(np.abs(freq[keep] - 4 * case.rotor.omega / (2 * np.pi)))]
+        print(f"Fig. {fig_no}: {len(res.t) - 1} steps in {res.wall_time:.1f} s; peak below 20 Hz {low:.4g} m/s^2, "
+              f"at 4/rev {four:.4g} m/s^2; stopped: {res.stopped}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
