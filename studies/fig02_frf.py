@@ -12,10 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from common import MODELS, write_csv
-from symrotor.fe.assembly import assemble
-from symrotor.fe.frf import modal_frf, residual_flexibility
-from symrotor.fe.modal import natural_modes
-from symrotor.fe.model import load_fuselage
+from symrotor.cabin import HUB_DOFS, CabinTransfer
 from symrotor.plotting import frf_plot
 
 
@@ -23,17 +20,14 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out")
     out = Path(ap.parse_args().out)
-    model = load_fuselage(MODELS / "fuselage_truss.toml")
-    stiff, mass = assemble(model)
-    modes = natural_modes(stiff, mass, model.xyz, 100)
-    o, i = model.dof("port", "z"), model.dof("hub", "z")
+    cabin = CabinTransfer(MODELS / "fuselage_truss.toml", [("port", "z")])
     freq = np.linspace(0.0, 60.0, 6001)
-    resid = residual_flexibility(stiff, mass, modes, [o], [i])
-    h = modal_frf(modes, [o], [i], 2 * np.pi * freq, residual=resid)[:, 0, 0]
+    h = cabin.accelerance(2 * np.pi * freq)[:, 0, HUB_DOFS.index("z")]
     frf_plot(freq, np.abs(h), out / "fig02_frf.png", "Fig. 2: port vertical acceleration per hub vertical force", "(m/s^2)/N")
     write_csv(out / "fig02_frf.csv", ["frequency_hz", "magnitude_m_s2_per_N", "phase_deg"],
               [[f, abs(v), np.degrees(np.angle(v))] for f, v in zip(freq, h)])
-    print(f"wrote {out / 'fig02_frf.png'}; elastic modes below 60 Hz: {int(np.sum((modes.frequencies_hz > 0) & (modes.frequencies_hz < 60)))}")
+    f = cabin.modes.frequencies_hz
+    print(f"wrote {out / 'fig02_frf.png'}; elastic modes below 60 Hz: {int(np.sum((f > 0) & (f < 60)))}")
 
 
 if __name__ == "__main__":

@@ -23,30 +23,25 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from common import CASES, MODELS, write_csv  # noqa: E402
+from symrotor.cabin import CabinTransfer, hub_load_vector  # noqa: E402
 from symrotor.cases import load_case  # noqa: E402
-from symrotor.fe.assembly import assemble  # noqa: E402
-from symrotor.fe.frf import modal_frf, residual_flexibility  # noqa: E402
-from symrotor.fe.modal import natural_modes  # noqa: E402
-from symrotor.fe.model import load_fuselage  # noqa: E402
 from symrotor.io import save_figure  # noqa: E402
 from symrotor.response import solve_periodic  # noqa: E402
 
-LOADS = ("H", "Y", "T", "Mx", "My", "Q")
-SIGN = {"Q": -1.0}  # the hub torque Q is the moment -M_z the shaft supplies
+LOADS = ("T", "H", "Y", "Mx", "My", "Q")
 FIGURES = ((7, "rotor4_mu005", 4), (8, "rotor4_mu015", 4), (9, "rotor4_asym_mu005", 1), (10, "rotor4_asym_mu015", 1))
 
 
-def segments(case_file: str, n: int, fus, h_frf) -> list[tuple[str, np.ndarray]]:
+def segments(case_file: str, n: int, h_frf) -> list[tuple[str, np.ndarray]]:
     """(label, complex acceleration at the outputs) per blade-root load harmonic."""
     res = solve_periodic(load_case(CASES / f"{case_file}.toml"))
     contrib = res.hub_contributions()
-    parts: dict[tuple[str, int], np.ndarray] = {}
-    for i, load in enumerate(LOADS):
+    parts: dict[tuple[str, int], dict] = {}
+    for load in LOADS:
         for c in contrib[load][n]:
-            key = (c["component"], c["n"])
-            vec = parts.setdefault(key, np.zeros(len(LOADS), complex))
-            vec[i] += SIGN.get(load, 1.0) * c["value"]
-    out = [(f"{comp} {k}/rev", h_frf @ vec) for (comp, k), vec in parts.items()]
+            per_load = parts.setdefault((c["component"], c["n"]), dict.fromkeys(LOADS, 0j))
+            per_load[load] += c["value"]
+    out = [(f"{comp} {k}/rev", h_frf @ hub_load_vector(loads)) for (comp, k), loads in parts.items()]
     return sorted(out, key=lambda s: -np.max(np.abs(s[1])))
 
 
@@ -54,16 +49,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out")
     out = Path(ap.parse_args().out)
-    fus = load_fuselage(MODELS / "fuselage_truss.toml")
-    stiff, mass = assemble(fus)
-    modes = natural_modes(stiff, mass, fus.xyz, 100)
-    outs = [fus.dof("port", "z"), fus.dof("starboard", "z")]
-    ins = [fus.dof("hub", d) for d in ("x", "y", "z", "rx", "ry", "rz")]
-    resid = residual_flexibility(stiff, mass, modes, outs, ins)
-    omega = 44.4
+    cabin = CabinTransfer(MODELS / "fuselage_truss.toml", [("port", "z"), ("starboard", "z")])
     for fig_no, case_file, n in FIGURES:
-        h_frf = modal_frf(modes, outs, ins, np.array([n * omega]), residual=resid)[0]
-        segs = segments(case_file, n, fus, h_frf)
+        omega = load_case(CASES / f"{case_file}.toml").rotor.omega
+        segs = segments(case_file, n, cabin.accelerance(n * omega)[0])
         fig, axes = plt.subplots(1, 2, figsize=(10, 4.6))
         rows = []
         for j, (ax, point) in enumerate(zip(axes, ("port", "starboard"))):

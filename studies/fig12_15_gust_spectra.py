@@ -25,11 +25,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from common import CASES, MODELS, write_csv  # noqa: E402
+from symrotor.cabin import CabinTransfer, hub_load_vector  # noqa: E402
 from symrotor.cases import load_case  # noqa: E402
-from symrotor.fe.assembly import assemble  # noqa: E402
-from symrotor.fe.frf import modal_frf, residual_flexibility  # noqa: E402
-from symrotor.fe.modal import natural_modes  # noqa: E402
-from symrotor.fe.model import load_fuselage  # noqa: E402
 from symrotor.io import save_figure  # noqa: E402
 from symrotor.march import march, periodic_start  # noqa: E402
 from symrotor.trim import solve_trim  # noqa: E402
@@ -42,12 +39,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out")
     out = Path(ap.parse_args().out)
-    fus = load_fuselage(MODELS / "fuselage_truss.toml")
-    stiff, mass = assemble(fus)
-    modes = natural_modes(stiff, mass, fus.xyz, 100)
-    outs = [fus.dof("port", "z")]
-    ins = [fus.dof("hub", d) for d in ("x", "y", "z", "rx", "ry", "rz")]
-    resid = residual_flexibility(stiff, mass, modes, outs, ins)
+    cabin = CabinTransfer(MODELS / "fuselage_truss.toml", [("port", "z")])
     for fig_no, direction, mu in FIGURES:
         tag = f"mu{int(mu * 100):03d}"
         case = load_case(CASES / f"rotor4_gust_{direction}_{tag}.toml")
@@ -59,12 +51,12 @@ def main() -> None:
         res = march(case, revs, 2.0, start=periodic_start(trimmed.response), inflow=trimmed.inflow,
                     gust_time_offset=START, compiled=True)
         dt = res.t[1] - res.t[0]
-        loads = np.column_stack([res.hub[k] for k in ("H", "Y", "T", "Mx", "My")] + [-res.hub["Q"]])
-        loads = loads[:-1] - loads[:-1].mean(axis=0)  # whole revolutions; the static part is not vibration
+        loads = hub_load_vector(res.hub, slice(0, -1)).T  # whole revolutions
+        loads = loads - loads.mean(axis=0)  # the static part is not vibration
         spec = np.fft.rfft(loads, axis=0) * 2 / len(loads)
         freq = np.fft.rfftfreq(len(loads), dt)
         keep = (freq > 0) & (freq <= 60.0)
-        h = modal_frf(modes, outs, ins, 2 * np.pi * freq[keep], residual=resid)[:, 0, :]
+        h = cabin.accelerance(2 * np.pi * freq[keep])[:, 0, :]
         acc = np.abs(np.einsum("fi,fi->f", h, spec[keep]))
         fig, ax = plt.subplots(figsize=(8, 4))
         ax.semilogy(freq[keep], acc, lw=0.8)

@@ -16,12 +16,9 @@ from pathlib import Path
 import numpy as np
 
 from common import CASES, MODELS, markdown_table, write_csv
+from symrotor.cabin import CabinTransfer, hub_load_vector
 from symrotor.cases import load_case
 from symrotor.conventions import G0
-from symrotor.fe.assembly import assemble
-from symrotor.fe.frf import modal_frf, residual_flexibility
-from symrotor.fe.modal import natural_modes
-from symrotor.fe.model import load_fuselage
 from symrotor.io import write_text
 from symrotor.response import solve_periodic
 
@@ -34,12 +31,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out")
     out = Path(ap.parse_args().out)
-    fus = load_fuselage(MODELS / "fuselage_truss.toml")
-    stiff, mass = assemble(fus)
-    modes = natural_modes(stiff, mass, fus.xyz, 100)
-    outs = [fus.dof("port", "z"), fus.dof("starboard", "z")]
-    ins = [fus.dof("hub", d) for d in ("x", "y", "z", "rx", "ry", "rz")]
-    resid = residual_flexibility(stiff, mass, modes, outs, ins)
+    cabin = CabinTransfer(MODELS / "fuselage_truss.toml", [("port", "z"), ("starboard", "z")])
     rows = []
     for mu in (0.05, 0.15):
         for name in ("asym", "sym"):
@@ -47,9 +39,7 @@ def main() -> None:
             case = load_case(CASES / tag)
             hub = solve_periodic(case).hub_harmonics()
             for n in (1, 4):
-                load = np.array([hub["H"][n], hub["Y"][n], hub["T"][n], hub["Mx"][n], hub["My"][n], -hub["Q"][n]])
-                h = modal_frf(modes, outs, ins, np.array([n * case.rotor.omega]), residual=resid)[0]
-                acc = np.abs(h @ load) / G0
+                acc = np.abs(cabin.acceleration(n * case.rotor.omega, hub_load_vector(hub, n))) / G0
                 paper = PAPER[(mu, n)] if name == "asym" else ("", "")
                 rows.append([mu, name, n, float(acc[0]), float(acc[1]), *paper])
                 print(f"mu {mu:.2f} {name:4s} {n}/rev: port {acc[0]:.5f} g, starboard {acc[1]:.5f} g  (paper {paper})", flush=True)

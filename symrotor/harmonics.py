@@ -63,6 +63,17 @@ def evaluate(coeffs: np.ndarray, psi: np.ndarray) -> np.ndarray:
     return np.real(np.tensordot(phase, coeffs, axes=(1, 0)))
 
 
+def interpolate(samples: np.ndarray, psi: np.ndarray, spin: float = 1.0) -> tuple[np.ndarray, ...]:
+    """A periodic signal and its first two rates per tau at azimuths ``psi``.
+
+    ``samples`` are at the equally spaced azimuths of a revolution (first axis); the rates
+    are those of the interpolating Fourier series, with ``d/dtau = spin d/dpsi``.
+    """
+    coeffs = complex_harmonics(samples)
+    deriv = 1j * spin * np.arange(coeffs.shape[0]).reshape((-1,) + (1,) * (coeffs.ndim - 1))
+    return tuple(evaluate(coeffs * deriv**k, psi) for k in range(3))
+
+
 def as_list(coeffs: np.ndarray, scale: float = 1.0) -> list[dict]:
     """``[{"n", "amplitude", "phase_deg"}, ...]`` of a 1-D array of complex harmonics.
 

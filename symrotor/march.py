@@ -30,7 +30,7 @@ from .blade import build_blade_model
 from .cases import Case
 from .errors import ConvergenceError
 from .gust import gust_components, hub_air_velocity
-from .harmonics import complex_harmonics, evaluate
+from .harmonics import interpolate
 from .hubloads import fixed_frame, paper_components
 from .newmark import Scheme, newmark_step
 
@@ -142,14 +142,8 @@ class RotorMarch:
 def periodic_start(response, tau: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Blade coordinates and rates at blade-1 azimuth ``tau`` from a periodic response."""
     nb = len(response.blades)
-    qs, vs = [], []
-    for m, b in enumerate(response.blades):
-        c = complex_harmonics(b.q)
-        psi = np.array([tau + 2 * np.pi * m / nb])
-        deriv = 1j * np.arange(c.shape[0])[:, None]
-        qs.append(evaluate(c, psi)[0])
-        vs.append(evaluate(c * deriv, psi)[0])
-    return np.array(qs), np.array(vs)
+    states = [interpolate(b.q, np.array([tau + 2 * np.pi * m / nb])) for m, b in enumerate(response.blades)]
+    return np.array([q[0] for q, _, _ in states]), np.array([v[0] for _, v, _ in states])
 
 
 def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = None,
@@ -245,12 +239,12 @@ def _bar(done: int, total: int) -> None:
 def _linear_part(rm: RotorMarch):
     """Constant M, C, K of each blade: Jacobians about q = 0 at the mean collective, averaged in psi."""
     psi = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    jac = rm.model.jacobians.map(len(psi))
+    z = np.zeros((rm.n, len(psi)))
+    pitch = np.tile([rm.case.controls.theta0, 0.0, 0.0], (len(psi), 1)).T
+    flight = np.tile(rm.flight(0.0), (len(psi), 1)).T
     mats = []
     for m in range(rm.nb):
-        jac = rm.model.jacobians.map(len(psi))
-        z = np.zeros((rm.n, len(psi)))
-        pitch = np.tile([rm.case.controls.theta0, 0.0, 0.0], (len(psi), 1)).T
-        flight = np.tile(rm.flight(0.0), (len(psi), 1)).T
         _, dq, dv, da = (np.asarray(x) for x in jac(z, z, z, pitch, psi.reshape(1, -1), flight, rm.p[:, m]))
         avg = lambda x: x.reshape(rm.n, len(psi), rm.n).mean(axis=1)  # noqa: E731
         mats.append((avg(da), avg(dv), avg(dq)))

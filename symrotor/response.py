@@ -107,7 +107,12 @@ class RotorResponse:
         return 2 * self.case.rotor.n_blades + 1
 
     def hub_harmonics(self, with_torsion: bool = True, method: str = "summation") -> dict[str, np.ndarray]:
-        """Complex harmonics of T, H, Y (N) and Mx, My, Q (N m), 0..2N+1."""
+        """Complex harmonics of T, H, Y (N) and Mx, My, Q (N m), 0..2N+1.
+
+        Hub frame H (x aft, y advancing side, z up), loads the rotor exerts on the hub,
+        moments about the hub centre, ``Q`` the torque the shaft supplies
+        (:mod:`symrotor.hubloads`); phases as in :mod:`symrotor.harmonics`, blade 1's azimuth.
+        """
         roots = [b.root_harmonics(max(self.harmonics, self.n_max + 1), method) for b in self.blades]
         return hub_harmonics(roots, self.case.rotor.root_offset, self.n_max, with_torsion)
 

@@ -20,7 +20,7 @@ from scipy.linalg import expm
 
 from .blade import BladeModel
 from .conventions import FIELDS
-from .harmonics import complex_harmonics, evaluate
+from .harmonics import interpolate
 
 
 @dataclass(frozen=True)
@@ -69,13 +69,7 @@ def system_matrices(model: BladeModel, p, q_samples: np.ndarray, pitch_fn, fligh
     psi : numpy.ndarray
         Azimuths at which to evaluate ``A``.
     """
-    k = q_samples.shape[0]
-    coeffs = complex_harmonics(q_samples, (k - 1) // 2)
-    n_h = coeffs.shape[0]
-    deriv = 1j * np.arange(n_h)[:, None] * spin
-    q = evaluate(coeffs, psi)
-    qd = evaluate(coeffs * deriv, psi)
-    qdd = evaluate(coeffs * deriv**2, psi)
+    q, qd, qdd = interpolate(q_samples, psi, spin)
     jac = model.jacobians.map(len(psi))
     flights = np.tile(flight, (len(psi), 1))
     _, a, b, c = (np.asarray(x) for x in jac(q.T, qd.T, qdd.T, pitch_fn(psi).T, psi.reshape(1, -1), flights.T, p))
