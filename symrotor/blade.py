@@ -362,6 +362,17 @@ class BladeModel:
             "dR_dqdd": ca.jacobian(r, self.qdd)})
 
     @cached_property
+    def residual_mass(self) -> ca.Function:
+        """``blade_residual_mass(...) -> (R, dR_dqdd)``, inputs as the residual.
+
+        ``R`` is linear in ``qdd``, so this is what an explicit acceleration needs:
+        ``qdd = qdd_0 - dR_dqdd^-1 R(q, qd, qdd_0)``.
+        """
+        r = self.residual_expr
+        return self._function("blade_residual_mass", self.FULL_INPUTS, {
+            "R": r, "dR_dqdd": ca.jacobian(r, self.qdd)})
+
+    @cached_property
     def sensitivities(self) -> ca.Function:
         """``blade_residual_sens(...) -> (R, dR_dq, dR_dqd, dR_dqdd, dR_dpitch, dR_dflight)``.
 

@@ -417,7 +417,7 @@ def _simulate_parser(sub) -> None:
                    help="time of the march start on the gust's clock, s (e.g. 99 to start 1 s before a gust at 100 s)")
     p.add_argument("--out", required=True, help="directory for the histories (npz, CSV)")
     p.add_argument("--compiled", action="store_true",
-                   help="evaluate the blade Jacobians as compiled C code, cached on disk (first run compiles)")
+                   help="run the Newton update (residual, exact Jacobian, solve) as compiled C code, cached on disk (first run compiles)")
 
 
 def _run_simulate(args, progress: Progress) -> dict:

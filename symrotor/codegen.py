@@ -133,6 +133,17 @@ def compiled_nlpsol(name: str, solver: ca.Function, key: str, opts: dict,
     return (solver if lib is None else ca.nlpsol(name, "ipopt", str(lib), opts)), info
 
 
+def shared_subexpressions(fun: ca.Function) -> ca.Function:
+    """``fun`` rebuilt with common subexpressions eliminated (SX Functions; same results).
+
+    The blade's stations share many terms between kinematics, Lagrangian and airloads:
+    sharing them saves about a third of the operations (blade residual 39 211 -> 25 721),
+    at a build time that pays only for Functions evaluated many times, as in a march.
+    """
+    ins = fun.sx_in()
+    return ca.Function(fun.name(), ins, fun.call(ins), fun.name_in(), fun.name_out(), {"cse": True})
+
+
 def compiled_function(fun: ca.Function, key: str, announce=None) -> tuple[ca.Function, dict]:
     """``fun`` as compiled C code loaded from the cache (built once per ``key``).
 

@@ -1,7 +1,9 @@
 """Time marching of the whole rotor: sudden start or trimmed start, gusts, hub-load histories.
 
-Every blade carries its own state; one mapped evaluation of the blade Jacobians serves all
-blades in each Newton iteration (:mod:`symrotor.newmark`). Two schemes:
+Every blade carries its own state; one mapped, generated Function serves all blades in
+each Newton iteration: residual, exact effective Jacobian, linear solve and the residual at
+the new iterate (:func:`symrotor.newmark.newton_update`), so a converged step is one call.
+Two schemes:
 
 * ``implicit`` (default): Newmark or HHT on the full nonlinear residual with the exact
   effective Jacobian;
@@ -23,16 +25,18 @@ import math
 import sys
 import time
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from .blade import build_blade_model
 from .cases import Case
+from .codegen import cache_key, compiled_function, shared_subexpressions
 from .errors import ConvergenceError
 from .gust import gust_components, hub_air_velocity
 from .harmonics import interpolate
 from .hubloads import fixed_frame, paper_components
-from .newmark import Scheme, newmark_step
+from .newmark import Scheme, newmark_step_update, newton_update
 
 
 @dataclass
@@ -97,17 +101,39 @@ class RotorMarch:
         self.nb, self.n = case.rotor.n_blades, self.model.disc.n_dof
         self.p = np.stack([case.rotor.parameters(i).vector() for i in range(self.nb)], axis=1)
         self.phase = 2 * np.pi * np.arange(self.nb) / self.nb
-        self.jac = self.model.jacobians.map(self.nb)
+        self.compiled, self.announce, self.codegen = compiled, announce, {}
         self.loads = self.model.root_loads.map(self.nb)
-        self.codegen = None
-        if compiled:
-            from .codegen import cache_key, compiled_function
-
-            key = cache_key("march", case.rotor.discretisation, self.nb)
-            self.jac, self.codegen = compiled_function(self.jac, key, announce)
         self.lam = inflow
         self.inflow_mode = inflow_mode
         self.offset = gust_time_offset
+
+    def _batched(self, fun, label: str):
+        """``fun`` for all blades at once (compiled per blade when asked, then mapped)."""
+        fun = shared_subexpressions(fun)
+        if self.compiled:
+            fun, self.codegen[label] = compiled_function(fun, cache_key(label, self.rotor.discretisation),
+                                                         self.announce)
+        return fun.map(self.nb)
+
+    @cached_property
+    def update(self):
+        """The mapped one-call Newton update of a Newmark step (:func:`symrotor.newmark.newton_update`)."""
+        return self._batched(newton_update(self.model.residual), "update")
+
+    @cached_property
+    def residual(self):
+        """The mapped blade residual (the paper's explicit scheme)."""
+        return self._batched(self.model.residual, "residual")
+
+    @cached_property
+    def residual_mass(self):
+        """The mapped residual and mass matrix (accelerations from a state)."""
+        return self._batched(self.model.residual_mass, "residual_mass")
+
+    @cached_property
+    def jac(self):
+        """The mapped blade Jacobians ``(R, dR/dq, dR/dqd, dR/dqdd)`` (for checks and other solvers)."""
+        return self._batched(self.model.jacobians, "jacobians")
 
     def flight(self, t: float) -> np.ndarray:
         """The air-velocity input at time ``t`` (s), same for every blade."""
@@ -121,8 +147,13 @@ class RotorMarch:
     def pitch(self, psi_blades: np.ndarray) -> np.ndarray:
         return self.case.controls.pitch(psi_blades)
 
+    def inputs(self, tau: float) -> tuple:
+        """The residual's time-dependent inputs of every blade at ``tau``: pitch, psi, flight, p."""
+        psi = tau + self.phase
+        return self.pitch(psi).T, psi.reshape(1, -1), self.flight(tau / self.rotor.omega), self.p
+
     def residual_fn(self, tau_to_t: float):
-        """``fun(q, v, a, tau)`` for all blades at once (batch axis = blade)."""
+        """``fun(q, v, a, tau)`` for all blades at once (batch axis = blade), with Jacobians."""
         def fun(q, v, a, tau):
             psi = tau + self.phase
             flight = self.flight(tau * tau_to_t)
@@ -132,11 +163,21 @@ class RotorMarch:
             return np.asarray(r).T, split(dq), split(dv), split(da)
         return fun
 
+    def step(self, q, v, a, tau: float, h: float, scheme: Scheme, tol: float, max_iter: int) -> tuple:
+        """One Newmark/HHT step of every blade from ``tau`` (exact Newton, one call per iteration)."""
+        coef = (h, scheme.beta, scheme.gamma, scheme.alpha)
+        rest = self.inputs(tau + (1 + scheme.alpha) * h)
+
+        def update(qi, q0, v0, a0):
+            out = self.update(qi.T, q0.T, v0.T, a0.T, coef, *rest)
+            return tuple(np.asarray(x).T for x in out)
+        return newmark_step_update(update, q, v, a, coef, tol, max_iter)
+
     def initial_acceleration(self, q, v, tau):
         """Solve ``R(q, v, a) = 0`` for ``a`` (R is linear in the accelerations)."""
-        fun = self.residual_fn(1.0 / self.rotor.omega)
-        r, _, _, da = fun(q, v, np.zeros_like(q), tau)
-        return -np.linalg.solve(da, r[..., None])[..., 0]
+        r, da = self.residual_mass(q.T, v.T, np.zeros_like(q).T, *self.inputs(tau))
+        mass = np.asarray(da).reshape(self.n, self.nb, self.n).transpose(1, 0, 2)
+        return -np.linalg.solve(mass, np.asarray(r).T[..., None])[..., 0]
 
 
 def periodic_start(response, tau: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -191,19 +232,19 @@ def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = 
     q = np.zeros((rm.nb, rm.n)) if start is None else np.array(start[0], float)
     v = np.zeros((rm.nb, rm.n)) if start is None else np.array(start[1], float)
     a = rm.initial_acceleration(q, v, 0.0)
-    fun = rm.residual_fn(tau_to_t)
     qs, vs, as_, lams, its = [q], [v], [a], [rm.lam], []
     lin = _linear_part(rm) if method == "paper" else None
+    rm.residual if method == "paper" else rm.update  # noqa: B018 - build before the clock starts
     stopped = None
     t0 = time.perf_counter()
     for k in range(steps):
         tau = k * h
         try:
             if method == "paper":
-                q, v, a = _paper_step(rm, fun, lin, q, v, a, tau, h, scheme)
+                q, v, a = _paper_step(rm, lin, q, v, a, tau, h, scheme)
                 its.append(0)
             else:
-                q, v, a, info = newmark_step(fun, q, v, a, tau, h, scheme, tol, max_iter)
+                q, v, a, info = rm.step(q, v, a, tau, h, scheme, tol, max_iter)
                 its.append(info.iterations)
             if not np.all(np.isfinite(q)):
                 raise ConvergenceError(f"march at t = {(tau + h) * tau_to_t:.4f} s", float("inf"), "non-finite state")
@@ -251,10 +292,10 @@ def _linear_part(rm: RotorMarch):
     return mats
 
 
-def _paper_step(rm, fun, lin, q, v, a, tau, h, scheme):
+def _paper_step(rm, lin, q, v, a, tau, h, scheme):
     """Newmark on the linear part with the nonlinear rest explicit at the last state."""
     b, g = scheme.beta, scheme.gamma
-    r, _, _, _ = fun(q, v, a, tau + h)  # nonlinear and time-varying terms at the new time
+    r = np.asarray(rm.residual(q.T, v.T, a.T, *rm.inputs(tau + h))).T  # nonlinear, time-varying terms at t_{n+1}
     q_pred = q + h * v + h * h * (0.5 - b) * a
     v_pred = v + h * (1 - g) * a
     new_a = np.empty_like(a)
@@ -291,14 +332,14 @@ def _flights(rm: RotorMarch, res: MarchResult) -> np.ndarray:
 def _equilibrium_accelerations(rm: RotorMarch, res: MarchResult) -> np.ndarray:
     """Accelerations with R(q, v, a; t) = 0 at every stored time (R is linear in a)."""
     nt = len(res.t)
-    jac = rm.model.jacobians.map(nt)
+    fun = rm.model.residual_mass.map(nt)
     flights = _flights(rm, res)
     out = np.empty_like(res.a)
     for m in range(rm.nb):
         psi = res.psi + rm.phase[m]
         zero = np.zeros((rm.n, nt))
-        r, _, _, da = (np.asarray(x) for x in jac(res.q[:, m].T, res.v[:, m].T, zero, rm.pitch(psi).T,
-                                                    psi.reshape(1, -1), flights, rm.p[:, m]))
+        r, da = (np.asarray(x) for x in fun(res.q[:, m].T, res.v[:, m].T, zero, rm.pitch(psi).T,
+                                             psi.reshape(1, -1), flights, rm.p[:, m]))
         mass = da.reshape(rm.n, nt, rm.n).transpose(1, 0, 2)
         out[:, m] = -np.linalg.solve(mass, r.T[..., None])[..., 0]
     return out

@@ -26,6 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+import casadi as ca
 import numpy as np
 
 from .errors import ConvergenceError
@@ -88,14 +89,11 @@ def newmark_step(fun: Callable, q: np.ndarray, v: np.ndarray, a: np.ndarray, t: 
         If Newton does not reach ``tol`` or the state turns non-finite.
     """
     b, g, al = scheme.beta, scheme.gamma, scheme.alpha
-    q_pred = q + h * v + h * h * (0.5 - b) * a
-    v_pred = v + h * (1 - g) * a
-    q_new = q_pred + h * h * b * a  # start from constant acceleration
+    coef = (h, b, g, al)
+    q_new = q + h * v + 0.5 * h * h * a  # start from constant acceleration
     residuals = []
     for it in range(max_iter + 1):
-        a_new = (q_new - q_pred) / (b * h * h)
-        v_new = v_pred + g * h * a_new
-        qa, va = (1 + al) * q_new - al * q, (1 + al) * v_new - al * v
+        v_new, a_new, qa, va = newmark_relations(q_new, q, v, a, coef)
         r, dq, dv, da = fun(qa, va, a_new, t + (1 + al) * h)
         res = float(np.max(np.abs(r)))
         residuals.append(res)
@@ -109,3 +107,84 @@ def newmark_step(fun: Callable, q: np.ndarray, v: np.ndarray, a: np.ndarray, t: 
         q_new = q_new - np.linalg.solve(jac, r[..., None])[..., 0]
     raise ConvergenceError(f"Newmark step at t = {t + h:.6g}", residuals[-1],
                            f"{len(residuals) - 1} Newton iterations")
+
+
+def newmark_relations(q_new, q, v, a, coef):
+    """Velocity and acceleration at ``t + h`` implied by ``q_new`` (numpy or CasADi).
+
+    ``coef = [h, beta, gamma, alpha]``. Returns ``(v_new, a_new, q_eval, v_eval)``, the last
+    two at ``t_{n+1+alpha}`` where HHT evaluates the residual.
+    """
+    h, b, g, al = coef[0], coef[1], coef[2], coef[3]
+    q_pred = q + h * v + h * h * (0.5 - b) * a
+    a_new = (q_new - q_pred) / (b * h * h)
+    v_new = v + h * (1 - g) * a + g * h * a_new
+    return v_new, a_new, (1 + al) * q_new - al * q, (1 + al) * v_new - al * v
+
+
+def newton_update(residual: ca.Function) -> ca.Function:
+    """One exact-Newton iteration of a Newmark/HHT step, as a Function.
+
+    ``residual(q, v, a, *rest)`` is any CasADi residual (first output ``R``); the result is
+
+    ``newmark_newton_update(q_iter, q, v, a, coef, *rest) -> (q_next, R_iter, R_next)``
+
+    with ``coef = [h, beta, gamma, alpha]``, ``rest`` the residual's other inputs at
+    ``t + (1 + alpha) h``, ``q_next = q_iter - J^-1 R(q_iter)`` and ``J`` the exact
+    effective Jacobian ``dR/dq_new`` (the chain rule through the Newmark relations gives
+    ``(1 + alpha) (dR/dq + gamma/(beta h) dR/dq') + dR/dq''/(beta h^2)``). ``R_next`` is the
+    residual at the new iterate, so a converged step costs one call.
+    """
+    n = residual.size1_in(0)
+    qi, q, v, a = (ca.SX.sym(k, n) for k in ("q_iter", "q", "v", "a"))
+    coef = ca.SX.sym("coef", 4)
+    rest = [ca.SX.sym(residual.name_in(k), residual.sparsity_in(k)) for k in range(3, residual.n_in())]
+
+    def res(q_new):
+        _, a_new, q_eval, v_eval = newmark_relations(q_new, q, v, a, coef)
+        return residual.call([q_eval, v_eval, a_new, *rest])[0]
+
+    r = res(qi)
+    q_next = qi - ca.solve(ca.jacobian(r, qi), r)
+    names = ["q_iter", "q", "v", "a", "coef"] + [residual.name_in(k) for k in range(3, residual.n_in())]
+    return ca.Function("newmark_newton_update", [qi, q, v, a, coef, *rest], [q_next, r, res(q_next)],
+                       names, ["q_next", "R_iter", "R_next"])
+
+
+def newmark_step_update(update: Callable, q: np.ndarray, v: np.ndarray, a: np.ndarray, coef: tuple,
+                        tol: float = 1e-10, max_iter: int = 20) -> tuple:
+    """Advance one step with an update of :func:`newton_update` (rest already bound).
+
+    Parameters
+    ----------
+    update : callable
+        ``update(q_iter, q, v, a) -> (q_next, R_iter, R_next)`` (numpy arrays; any batch
+        layout, as long as the residuals' infinity norm is the convergence measure).
+    q, v, a : numpy.ndarray
+        State at ``t``.
+    coef : tuple
+        ``(h, beta, gamma, alpha)``.
+
+    Returns
+    -------
+    q, v, a, info
+        As :func:`newmark_step`.
+    """
+    h = coef[0]
+    q_iter = q + h * v + 0.5 * h * h * a  # constant acceleration
+    residuals = []
+    for it in range(max_iter):
+        q_next, r_iter, r_next = update(q_iter, q, v, a)
+        if it == 0:
+            residuals.append(float(np.max(np.abs(r_iter))))
+            if residuals[0] < tol:
+                q_next, it = q_iter, -1
+                break
+        residuals.append(float(np.max(np.abs(r_next))))
+        if not np.isfinite(residuals[-1]) or residuals[-1] < tol:
+            break
+        q_iter = q_next
+    if not residuals[-1] < tol:
+        raise ConvergenceError(f"Newmark step of {h:.6g}", residuals[-1], f"{len(residuals) - 1} Newton iterations")
+    v_new, a_new, _, _ = newmark_relations(q_next, q, v, a, coef)
+    return q_next, v_new, a_new, StepInfo(it + 1, residuals)

@@ -80,6 +80,28 @@ def test_blade_newton_converges_quadratically():
     assert np.all(np.log(r[1:][small]) / np.log(r[:-1][small]) > 1.8)
 
 
+@pytest.mark.parametrize("scheme", [Scheme(), Scheme.hht(-0.2)])
+def test_one_call_newton_update_is_the_newmark_step(scheme):
+    # The march's update (residual, exact effective Jacobian, solve and the next residual in
+    # one generated Function) takes the same steps as the generic Newmark step built on the
+    # blade Jacobians, and converges as fast.
+    case = make_case(rotor_raw(model=SMALL_MODEL), mu=0.15, controls_deg=(10.0, 1.0, -4.0), harmonics=2)
+    rm = RotorMarch(case, inflow=0.04)
+    fun = rm.residual_fn(1 / case.rotor.omega)
+    q = np.zeros((rm.nb, rm.n))
+    v = np.zeros_like(q)
+    a = rm.initial_acceleration(q, v, 0.0)
+    state_g, state_u = (q, v, a), (q, v, a)
+    h = math.radians(5.0)
+    for k in range(6):
+        *state_g, info_g = newmark_step(fun, *state_g, k * h, h, scheme, tol=1e-12)
+        *state_u, info_u = rm.step(*state_u, k * h, h, scheme, 1e-12, 20)
+        assert info_u.iterations == info_g.iterations
+    for x_g, x_u in zip(state_g, state_u):
+        assert np.max(np.abs(x_u - x_g)) < 1e-10 * max(1.0, np.max(np.abs(x_g)))
+    assert np.max(np.abs(state_u[0])) > 1e-4  # the blades moved
+
+
 def test_conservative_blade_keeps_its_energy():
     # No air (density 1e-12), no cyclic pitch: the blade's Jacobi integral is conserved. In
     # the linear regime (small amplitude) the trapezoidal rule keeps it to the tolerance.

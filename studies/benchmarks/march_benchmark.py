@@ -5,7 +5,8 @@ in one run. Reports simulated seconds per wall second, Newton iterations per ste
 share of time outside the blade evaluations (Python), and peak memory.
 
 Run: ``python studies/benchmarks/march_benchmark.py [--revs R]``. The first run compiles
-the blade Jacobians (minutes, reported separately).
+the Newton update and the Jacobians Radau uses (minutes, outside the timings). Timings on
+this machine scatter by about 25 %: each is the best of three.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from common import CASES  # noqa: E402
 from symrotor.cases import load_case  # noqa: E402
 from symrotor.march import RotorMarch, march, periodic_start  # noqa: E402
+from symrotor.newmark import Scheme  # noqa: E402
 from symrotor.trim import solve_trim  # noqa: E402
 
 
@@ -41,30 +43,44 @@ class Timed:
         return out
 
 
-def run_newmark(case, start, lam, revs, dpsi, compiled):
-    res = march(case, revs, dpsi, start=start, inflow=lam, compiled=compiled)
-    return res
+def run_newmark(case, start, lam, revs, dpsi, compiled, repeats=1):
+    """The march, best wall time of ``repeats`` (this machine's timings scatter by about 25 %)."""
+    runs = [march(case, revs, dpsi, start=start, inflow=lam, compiled=compiled) for _ in range(repeats)]
+    return min(runs, key=lambda r: r.wall_time)
 
 
 def tip(res_q, case):
     return res_q[..., : case.rotor.discretisation.flap_modes].sum(axis=-1)
 
 
-def radau(case, start, lam, revs, rtol, compiled):
-    rm = RotorMarch(case, lam, compiled=compiled)
-    fun = rm.residual_fn(1 / case.rotor.omega)
-    nb, n = rm.nb, rm.n
+def radau(rm, start, revs, rtol):
+    """solve_ivp Radau on the same equations, first-order form, with their exact Jacobian."""
+    case, nb, n = rm.case, rm.nb, rm.n
+
+    def split(y):
+        return y[: nb * n].reshape(nb, n), y[nb * n:].reshape(nb, n)
 
     def rhs(tau, y):
-        q, v = y[: nb * n].reshape(nb, n), y[nb * n:].reshape(nb, n)
-        r, _, _, m = fun(q, v, np.zeros_like(q), tau)
-        return np.concatenate([v.ravel(), -np.linalg.solve(m, r[..., None])[..., 0].ravel()])
+        q, v = split(y)
+        return np.concatenate([v.ravel(), rm.initial_acceleration(q, v, tau).ravel()])
+
+    def jac(tau, y):
+        q, v = split(y)
+        a = rm.initial_acceleration(q, v, tau)
+        r, dq, dv, m = rm.residual_fn(1 / case.rotor.omega)(q, v, a, tau)
+        out = np.zeros((2 * nb * n, 2 * nb * n))
+        out[: nb * n, nb * n:] = np.eye(nb * n)
+        for b in range(nb):
+            rows = slice(nb * n + b * n, nb * n + (b + 1) * n)
+            out[rows, b * n:(b + 1) * n] = -np.linalg.solve(m[b], dq[b])
+            out[rows, nb * n + b * n: nb * n + (b + 1) * n] = -np.linalg.solve(m[b], dv[b])
+        return out
 
     y0 = np.concatenate([start[0].ravel(), start[1].ravel()])
     t_end = revs * 2 * np.pi
     t0 = time.perf_counter()
-    sol = solve_ivp(rhs, (0, t_end), y0, method="Radau", rtol=rtol, atol=rtol * 1e-2, t_eval=[t_end])
-    return sol.y[: nb * n, -1].reshape(nb, n), time.perf_counter() - t0, sol.nfev
+    sol = solve_ivp(rhs, (0, t_end), y0, method="Radau", rtol=rtol, atol=rtol * 1e-2, t_eval=[t_end], jac=jac)
+    return sol.y[: nb * n, -1].reshape(nb, n), time.perf_counter() - t0, sol.nfev, sol.njev
 
 
 def main() -> None:
@@ -82,37 +98,43 @@ def main() -> None:
     ref = tip(run_newmark(case, start, lam, revs, 0.25, True).q[-1], case)
     rows = {}
     for label, compiled in (("virtual machine", False), ("compiled", True)):
-        rm_probe = RotorMarch(case, lam, compiled=compiled, announce=lambda s: print("  ..", s, flush=True))
-        del rm_probe
-        res = run_newmark(case, start, lam, revs, 2.0, compiled)
+        # Build (or load from the cache) the compiled code before the clock starts.
+        probe = RotorMarch(case, lam, compiled=compiled, announce=lambda s: print("  ..", s, flush=True))
+        probe.update, probe.residual_mass  # noqa: B018
+        del probe
+        res = run_newmark(case, start, lam, revs, 2.0, compiled, repeats=3)
         err = float(np.max(np.abs(tip(res.q[-1], case) - ref)))
         rows[label] = (res.wall_time, float(np.mean(res.newton_iterations)), err)
         print(f"Newmark, {label:16s}: {res.wall_time:7.2f} s wall, {sim / res.wall_time:7.3f} x real time, "
               f"{(len(res.t) - 1) / res.wall_time:7.1f} steps/s, {np.mean(res.newton_iterations):.2f} Newton "
               f"iterations/step, tip error {err:.2e}")
-    # Python share: time outside the blade evaluations, for the compiled march.
+    # Python share: time outside the compiled blade evaluations, for the compiled march.
     rm = RotorMarch(case, lam, compiled=True)
-    timed = Timed(rm.jac)
-    rm.jac = timed
-    from symrotor.newmark import newmark_step
-
-    fun = rm.residual_fn(1 / case.rotor.omega)
+    timed = Timed(rm.update)
+    rm.update = timed
     q, v = start
     a = rm.initial_acceleration(q, v, 0.0)
     h = math.radians(2.0)
+    steps = int(round(revs * 180))
     t0 = time.perf_counter()
-    for k in range(int(round(revs * 180))):
-        q, v, a, _ = newmark_step(fun, q, v, a, k * h, h)
+    for k in range(steps):
+        q, v, a, _ = rm.step(q, v, a, k * h, h, Scheme(), 1e-10, 20)
     total = time.perf_counter() - t0
-    print(f"share of the compiled march outside the blade evaluations (Python, linear algebra): "
-          f"{1 - timed.seconds / total:.0%}")
+    print(f"compiled march: {total / steps * 1e6:.0f} us per step, {timed.calls / steps:.2f} blade-update calls "
+          f"per step (4 blades each), {timed.seconds / timed.calls * 1e6:.0f} us per call; share outside the "
+          f"compiled code (Python, numpy): {1 - timed.seconds / total:.0%}")
     err_n = rows["compiled"][2]
-    for rtol in (1e-3, 1e-4, 1e-5, 1e-6):
-        q_end, wall, nfev = radau(case, start, lam, revs, rtol, True)
+    rm = RotorMarch(case, lam, compiled=True)
+    rm.jac, rm.residual_mass  # noqa: B018 - build (or load) the functions before the clock starts
+    for rtol in (1e-2, 3e-3, 1e-3, 1e-4, 1e-5, 1e-6):
+        q_end, wall, nfev, njev = min((radau(rm, start, revs, rtol) for _ in range(3)), key=lambda r: r[1])
         err = float(np.max(np.abs(tip(q_end, case) - ref)))
-        print(f"solve_ivp Radau rtol {rtol:.0e}: {wall:7.2f} s wall, {nfev} evaluations, tip error {err:.2e}")
+        print(f"solve_ivp Radau rtol {rtol:.0e}: {wall:7.2f} s wall, {nfev} right-hand sides, {njev} Jacobians, "
+              f"tip error {err:.2e}")
         if err <= err_n:
-            print(f"at the same tip accuracy, Newmark (compiled) is {wall / rows['compiled'][0]:.1f} x faster than Radau")
+            ratio = wall / rows["compiled"][0]
+            print(f"at the same tip accuracy, Radau wall / Newmark (compiled) wall = {ratio:.2f} "
+                  f"(goal >= 10: {'met' if ratio >= 10 else 'NOT met'})")
             break
     best = sim / rows["compiled"][0]
     print(f"goal >= 20 x real time: {'met' if best >= 20 else 'NOT met'} ({best:.2f} x)")
