@@ -13,6 +13,7 @@ Run: ``python studies/fig11_gust_tip.py [--out DIR] [--dpsi-deg D]``; writes
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import matplotlib
@@ -43,7 +44,7 @@ def main() -> None:
     duration = (case.gust.onset - START) + case.gust.duration(case.flight_speed) + 2.0
     revs = duration * case.rotor.omega / (2 * np.pi)
     res = march(case, revs, args.dpsi_deg, start=periodic_start(trimmed.response), inflow=trimmed.inflow,
-                gust_time_offset=START, progress=True)
+                gust_time_offset=START, progress=sys.stderr.isatty())
     t = res.t + START
     sl = slice(0, case.rotor.discretisation.flap_modes)
     tip = res.q[:, 0, sl].sum(axis=1)
