@@ -85,6 +85,25 @@ def test_ordering_keeps_exactly_the_second_degree_terms():
     assert np.log2(g2 / g1) == pytest.approx(3.0, abs=0.1)
 
 
+def test_ordered_residual_is_exactly_quadratic():
+    # The ordered residual is a polynomial of degree two in (q, q', q''): along any ray its
+    # third finite difference vanishes to round-off, while the full residual's does not.
+    rng = np.random.default_rng(5)
+    p = _blade().vector()
+    pitch, flight = [0.25, 0.1, 0.02], [0.15, 0.0, -0.05, 0.001, 0.0, 0.002]
+    diffs = {}
+    for ordering in ORDERINGS:
+        model = _model(ordering)
+        z = [0.01 * rng.standard_normal(model.disc.n_dof) for _ in range(3)]
+
+        def r(s):
+            return np.asarray(model.residual(*[s * zi for zi in z], pitch, 0.7, flight, p)).ravel()
+        scale = np.max(np.abs(r(3.0) - r(0.0)))
+        diffs[ordering] = np.max(np.abs(r(3.0) - 3 * r(2.0) + 3 * r(1.0) - r(0.0))) / scale
+    assert diffs["second_order"] < 1e-12
+    assert diffs["full"] > 1e-6
+
+
 def test_orderings_share_linear_frequencies():
     # About the undeflected state (zero pitch, no precone: q = 0 is the equilibrium) the
     # two forms have the same linear part. With precone they differ, since the blade
