@@ -185,6 +185,6 @@ def newmark_step_update(update: Callable, q: np.ndarray, v: np.ndarray, a: np.nd
             break
         q_iter = q_next
     if not residuals[-1] < tol:
-        raise ConvergenceError(f"Newmark step of {h:.6g}", residuals[-1], f"{len(residuals) - 1} Newton iterations")
+        raise ConvergenceError("Newmark step", residuals[-1], f"{len(residuals) - 1} Newton iterations")
     v_new, a_new, _, _ = newmark_relations(q_next, q, v, a, coef)
     return q_next, v_new, a_new, StepInfo(it + 1, residuals)
