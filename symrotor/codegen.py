@@ -144,11 +144,15 @@ def shared_subexpressions(fun: ca.Function) -> ca.Function:
     return ca.Function(fun.name(), ins, fun.call(ins), fun.name_in(), fun.name_out(), {"cse": True})
 
 
-def compiled_function(fun: ca.Function, key: str, announce=None) -> tuple[ca.Function, dict]:
+def compiled_function(fun: ca.Function, key: str, announce=None, prepare=None) -> tuple[ca.Function, dict]:
     """``fun`` as compiled C code loaded from the cache (built once per ``key``).
 
-    Returns the compiled Function (or ``fun`` itself without a compiler) and the same
+    ``prepare`` (optional) turns ``fun`` into the Function to generate code from, e.g.
+    :func:`shared_subexpressions`; it runs only when the library has to be built.
+
+    Returns the compiled Function (or ``prepare(fun)`` without a compiler) and the same
     ``info`` as :func:`compiled_nlpsol`.
     """
-    lib, info = _library(fun.name(), key, fun.generate, announce)
-    return (fun if lib is None else ca.external(fun.name(), str(lib))), info
+    prepare = prepare or (lambda f: f)
+    lib, info = _library(fun.name(), key, lambda filename: prepare(fun).generate(filename), announce)
+    return (prepare(fun) if lib is None else ca.external(fun.name(), str(lib))), info

@@ -108,11 +108,12 @@ class RotorMarch:
         self.offset = gust_time_offset
 
     def _batched(self, fun, label: str):
-        """``fun`` for all blades at once (compiled per blade when asked, then mapped)."""
-        fun = shared_subexpressions(fun)
+        """``fun`` for all blades at once, subexpressions shared (compiled per blade when asked), mapped."""
         if self.compiled:
             fun, self.codegen[label] = compiled_function(fun, cache_key(label, self.rotor.discretisation),
-                                                         self.announce)
+                                                         self.announce, shared_subexpressions)
+        else:
+            fun = shared_subexpressions(fun)
         return fun.map(self.nb)
 
     @cached_property

@@ -42,3 +42,51 @@ def test_no_compiler_falls_back_to_the_virtual_machine(monkeypatch, capsys):
     s2, _ = codegen.compiled_nlpsol("toy", solver, "k", opts)
     assert s1 is solver and s2 is solver and info["library"] is None
     assert capsys.readouterr().err.count("no C compiler found") == 1
+
+
+def test_compiled_function_prepares_only_when_it_builds(tmp_path, monkeypatch):
+    # ``prepare`` (e.g. shared subexpressions) runs for the build, not for a cache hit; and
+    # without a compiler the prepared Function is used.
+    monkeypatch.setenv("SYMROTOR_CACHE", str(tmp_path))
+    x = ca.SX.sym("x", 2)
+    fun = ca.Function("toyfun", [x], [ca.sin(x[0]) * ca.sin(x[0]) + x[1]])
+    calls = []
+
+    def prepare(f):
+        calls.append(f.name())
+        return codegen.shared_subexpressions(f)
+
+    key = codegen.cache_key("toyfun-test")
+    if codegen.compiler() is not None:
+        first, info1 = codegen.compiled_function(fun, key, prepare=prepare)
+        second, info2 = codegen.compiled_function(fun, key, prepare=prepare)
+        assert not info1["cached"] and info2["cached"] and calls == ["toyfun"]
+        for f in (first, second):
+            assert float(f([0.3, 2.0])) == pytest.approx(np.sin(0.3) ** 2 + 2.0, rel=1e-15)
+    monkeypatch.setattr(codegen, "compiler", lambda: None)
+    monkeypatch.setattr(codegen, "_warned", True)
+    vm, info = codegen.compiled_function(fun, key, prepare=prepare)
+    assert info["library"] is None and float(vm([0.3, 2.0])) == pytest.approx(np.sin(0.3) ** 2 + 2.0, rel=1e-15)
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(codegen.compiler() is None, reason="no C compiler on this machine")
+def test_compiled_march_is_the_virtual_machine_march(tmp_path, monkeypatch):
+    # The march's generated code (Newton update and accelerations, compiled once into the
+    # cache) takes the same steps as CasADi's virtual machine, and a second march loads it.
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from conftest import SMALL_MODEL, make_case, rotor_raw
+    from symrotor.march import RotorMarch, march
+
+    monkeypatch.setenv("SYMROTOR_CACHE", str(tmp_path))
+    case = make_case(rotor_raw(model=SMALL_MODEL), mu=0.15, controls_deg=(10.0, 1.0, -4.0), harmonics=2)
+    vm = march(case, 0.25, 3.0, inflow=0.04)
+    compiled = march(case, 0.25, 3.0, inflow=0.04, compiled=True)
+    assert np.max(np.abs(compiled.q - vm.q)) < 1e-12 * np.max(np.abs(vm.q))
+    assert np.array_equal(compiled.newton_iterations, vm.newton_iterations)
+    again = RotorMarch(case, 0.04, compiled=True)
+    again.update  # noqa: B018
+    assert again.codegen["update"]["cached"]
