@@ -177,8 +177,14 @@ class RotorMarch:
     def initial_acceleration(self, q, v, tau):
         """Solve ``R(q, v, a) = 0`` for ``a`` (R is linear in the accelerations)."""
         r, da = self.residual_mass(q.T, v.T, np.zeros_like(q).T, *self.inputs(tau))
-        mass = np.asarray(da).reshape(self.n, self.nb, self.n).transpose(1, 0, 2)
-        return -np.linalg.solve(mass, np.asarray(r).T[..., None])[..., 0]
+        return _accelerations(r, da, self.n)
+
+
+def _accelerations(r, da, n: int) -> np.ndarray:
+    """``a = -M^-1 R(q, v, 0)`` from a mapped ``blade_residual_mass`` output, (batch, n)."""
+    r, da = np.asarray(r), np.asarray(da)
+    mass = da.reshape(n, r.shape[1], n).transpose(1, 0, 2)
+    return -np.linalg.solve(mass, r.T[..., None])[..., 0]
 
 
 def periodic_start(response, tau: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -235,7 +241,7 @@ def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = 
     a = rm.initial_acceleration(q, v, 0.0)
     qs, vs, as_, lams, its = [q], [v], [a], [rm.lam], []
     lin = _linear_part(rm) if method == "paper" else None
-    rm.residual if method == "paper" else rm.update  # noqa: B018 - build before the clock starts
+    _ = rm.residual if method == "paper" else rm.update  # build (or load) before the clock starts
     stopped = None
     t0 = time.perf_counter()
     for k in range(steps):
@@ -339,10 +345,8 @@ def _equilibrium_accelerations(rm: RotorMarch, res: MarchResult) -> np.ndarray:
     for m in range(rm.nb):
         psi = res.psi + rm.phase[m]
         zero = np.zeros((rm.n, nt))
-        r, da = (np.asarray(x) for x in fun(res.q[:, m].T, res.v[:, m].T, zero, rm.pitch(psi).T,
-                                             psi.reshape(1, -1), flights, rm.p[:, m]))
-        mass = da.reshape(rm.n, nt, rm.n).transpose(1, 0, 2)
-        out[:, m] = -np.linalg.solve(mass, r.T[..., None])[..., 0]
+        r, da = fun(res.q[:, m].T, res.v[:, m].T, zero, rm.pitch(psi).T, psi.reshape(1, -1), flights, rm.p[:, m])
+        out[:, m] = _accelerations(r, da, rm.n)
     return out
 
 

@@ -145,6 +145,8 @@ def newton_update(residual: ca.Function) -> ca.Function:
         return residual.call([q_eval, v_eval, a_new, *rest])[0]
 
     r = res(qi)
+    # CasADi solves a symbolic system by a sparse Householder QR factorisation, which is
+    # backward stable without pivoting: a symbolic solve loses nothing against LAPACK here.
     q_next = qi - ca.solve(ca.jacobian(r, qi), r)
     names = ["q_iter", "q", "v", "a", "coef"] + [residual.name_in(k) for k in range(3, residual.n_in())]
     return ca.Function("newmark_newton_update", [qi, q, v, a, coef, *rest], [q_next, r, res(q_next)],
