@@ -36,6 +36,7 @@ from .errors import ConvergenceError
 from .gust import gust_components, hub_air_velocity
 from .harmonics import interpolate
 from .hubloads import fixed_frame, paper_components
+from .inflow import momentum_residual
 from .newmark import Scheme, newmark_step_update, newton_update
 
 
@@ -153,12 +154,10 @@ class RotorMarch:
         psi = tau + self.phase
         return self.pitch(psi).T, psi.reshape(1, -1), self.flight(tau / self.rotor.omega), self.p
 
-    def residual_fn(self, tau_to_t: float):
+    def residual_fn(self):
         """``fun(q, v, a, tau)`` for all blades at once (batch axis = blade), with Jacobians."""
         def fun(q, v, a, tau):
-            psi = tau + self.phase
-            flight = self.flight(tau * tau_to_t)
-            r, dq, dv, da = self.jac(q.T, v.T, a.T, self.pitch(psi).T, psi.reshape(1, -1), flight, self.p)
+            r, dq, dv, da = self.jac(q.T, v.T, a.T, *self.inputs(tau))
             n = self.n
             split = lambda m: np.asarray(m).reshape(n, self.nb, n).transpose(1, 0, 2)  # noqa: E731
             return np.asarray(r).T, split(dq), split(dv), split(da)
@@ -269,11 +268,12 @@ def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = 
     res = MarchResult(t=np.arange(len(qs)) * h * tau_to_t, psi=np.arange(len(qs)) * h, q=np.array(qs),
                       inflow=np.array(lams), v=np.array(vs), a=np.array(as_), newton_iterations=np.array(its),
                       wall_time=wall, stopped=stopped)
+    flights = _flights(rm, res)
     if scheme.alpha != 0 or method == "paper":
         # HHT satisfies equilibrium at t_{n+1+alpha} and the paper's scheme only approximately:
         # loads from (q, v, a) at t_{n+1} need the acceleration in equilibrium there.
-        res.a = _equilibrium_accelerations(rm, res)
-    _loads(rm, res, res.v, res.a)
+        res.a = _equilibrium_accelerations(rm, res, flights)
+    _loads(rm, res, flights)
     return res
 
 
@@ -316,13 +316,12 @@ def _paper_step(rm, lin, q, v, a, tau, h, scheme):
 def _momentum_inflow(rm: RotorMarch, q, v, a, tau) -> float:
     """Inflow ratio for the instantaneous thrust (momentum theory), by fixed-point iteration."""
     case, rotor = rm.case, rm.rotor
-    psi = tau + rm.phase
-    f, _ = rm.loads(q.T, v.T, a.T, rm.pitch(psi).T, psi.reshape(1, -1), rm.flight(tau / rotor.omega), rm.p)
+    f, _ = rm.loads(q.T, v.T, a.T, *rm.inputs(tau))
     thrust = float(np.sum(np.asarray(f)[2])) * rotor.force_scale()
-    ct = thrust / (rotor.air_density * math.pi * rotor.radius**2 * (rotor.omega * rotor.radius) ** 2)
+    ct = thrust / rotor.thrust_reference()
     lam = rm.lam
     for _ in range(20):
-        lam = case.mu * math.tan(case.shaft_angle) + ct / (2 * math.sqrt(case.mu**2 + lam**2))
+        lam -= momentum_residual(lam, case.mu, case.shaft_angle, ct)
     return lam
 
 
@@ -336,11 +335,10 @@ def _flights(rm: RotorMarch, res: MarchResult) -> np.ndarray:
     return np.array(out).T
 
 
-def _equilibrium_accelerations(rm: RotorMarch, res: MarchResult) -> np.ndarray:
+def _equilibrium_accelerations(rm: RotorMarch, res: MarchResult, flights: np.ndarray) -> np.ndarray:
     """Accelerations with R(q, v, a; t) = 0 at every stored time (R is linear in a)."""
     nt = len(res.t)
     fun = rm.model.residual_mass.map(nt)
-    flights = _flights(rm, res)
     out = np.empty_like(res.a)
     for m in range(rm.nb):
         psi = res.psi + rm.phase[m]
@@ -350,17 +348,16 @@ def _equilibrium_accelerations(rm: RotorMarch, res: MarchResult) -> np.ndarray:
     return out
 
 
-def _loads(rm: RotorMarch, res: MarchResult, v: np.ndarray, a: np.ndarray) -> None:
+def _loads(rm: RotorMarch, res: MarchResult, flights: np.ndarray) -> None:
     """Root loads of every blade and hub loads along the march (one mapped call per blade)."""
     nt = len(res.t)
     loads = rm.model.root_loads.map(nt)
     rotor = rm.rotor
     force = np.empty((nt, rm.nb, 3))
     moment = np.empty_like(force)
-    flights = _flights(rm, res)
     for m in range(rm.nb):
         psi = res.psi + rm.phase[m]
-        f, mo = loads(res.q[:, m].T, v[:, m].T, a[:, m].T, rm.pitch(psi).T, psi.reshape(1, -1), flights, rm.p[:, m])
+        f, mo = loads(res.q[:, m].T, res.v[:, m].T, res.a[:, m].T, rm.pitch(psi).T, psi.reshape(1, -1), flights, rm.p[:, m])
         force[:, m] = np.asarray(f).T * rotor.force_scale()
         moment[:, m] = np.asarray(mo).T * rotor.moment_scale()
     res.force, res.moment = force, moment

@@ -173,20 +173,16 @@ def newmark_step_update(update: Callable, q: np.ndarray, v: np.ndarray, a: np.nd
         As :func:`newmark_step`.
     """
     h = coef[0]
-    q_iter = q + h * v + 0.5 * h * h * a  # constant acceleration
-    residuals = []
-    for it in range(max_iter):
-        q_next, r_iter, r_next = update(q_iter, q, v, a)
-        if it == 0:
-            residuals.append(float(np.max(np.abs(r_iter))))
-            if residuals[0] < tol:
-                q_next, it = q_iter, -1
-                break
+    q_new = q + h * v + 0.5 * h * h * a  # constant acceleration
+    q_next, r_new, r_next = update(q_new, q, v, a)
+    residuals = [float(np.max(np.abs(r_new)))]
+    while residuals[-1] >= tol and len(residuals) <= max_iter:  # NaN ends it too
+        q_new = q_next
         residuals.append(float(np.max(np.abs(r_next))))
-        if not np.isfinite(residuals[-1]) or residuals[-1] < tol:
+        if residuals[-1] < tol or not np.isfinite(residuals[-1]) or len(residuals) > max_iter:
             break
-        q_iter = q_next
+        q_next, _, r_next = update(q_new, q, v, a)
     if not residuals[-1] < tol:
         raise ConvergenceError("Newmark step", residuals[-1], f"{len(residuals) - 1} Newton iterations")
-    v_new, a_new, _, _ = newmark_relations(q_next, q, v, a, coef)
-    return q_next, v_new, a_new, StepInfo(it + 1, residuals)
+    v_new, a_new, _, _ = newmark_relations(q_new, q, v, a, coef)
+    return q_new, v_new, a_new, StepInfo(len(residuals) - 1, residuals)

@@ -28,6 +28,7 @@ from .errors import ConvergenceError
 from .gust import hub_air_velocity
 from .harmonics import collocation_points, differentiation_matrix, padded_harmonics
 from .hubloads import contributions, hub_harmonics, paper_components
+from .inflow import momentum_residual
 from .io import Progress
 
 
@@ -243,12 +244,7 @@ def _solve_all(case: Case, h: int, lam: float, guesses: dict) -> tuple[list, flo
         solved[i] = _blade_response(model, p, pitch, flight, h, q, it, res, rotor)
     blades = [solved[j] for j in first]
     thrust = sum(float(np.mean(b.force[:, 2])) for b in blades)
-    ct = thrust / (rotor.air_density * math.pi * rotor.radius**2 * (rotor.omega * rotor.radius) ** 2)
-    return blades, ct
-
-
-def _inflow_residual(case: Case, lam: float, ct: float) -> float:
-    return lam - case.mu * math.tan(case.shaft_angle) - ct / (2 * math.sqrt(case.mu**2 + lam**2))
+    return blades, thrust / rotor.thrust_reference()
 
 
 def is_steady(case: Case) -> bool:
@@ -294,7 +290,7 @@ def solve_periodic(case: Case, harmonics: int | None = None, progress: Progress 
     for it in range(max_inflow_iter):
         progress.stage(f"inflow iteration {it + 1}: lambda = {lam:.6f}")
         blades, ct = _solve_all(case, h, lam, guesses)
-        g = _inflow_residual(case, lam, ct)
+        g = momentum_residual(lam, case.mu, case.shaft_angle, ct)
         if abs(g) < tol_inflow:
             return RotorResponse(case, h, lam, ct, blades)
         lams.append(lam)

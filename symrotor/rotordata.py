@@ -209,6 +209,10 @@ class RotorData:
         """Newtons per unit of nondimensional force, ``m_ref Omega^2 R^2``."""
         return self.base_blade.mass_per_length * self.omega**2 * self.radius**2
 
+    def thrust_reference(self) -> float:
+        """Newtons per unit thrust coefficient, ``rho pi R^2 (Omega R)^2``."""
+        return self.air_density * math.pi * self.radius**2 * (self.omega * self.radius) ** 2
+
     def moment_scale(self) -> float:
         """Newton metres per unit of nondimensional moment, ``m_ref Omega^2 R^3``."""
         return self.force_scale() * self.radius

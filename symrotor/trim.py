@@ -33,6 +33,7 @@ from .cases import Case, Controls
 from .conventions import G0
 from .errors import ConvergenceError, InputError
 from .harmonics import collocation_points, differentiation_matrix
+from .inflow import momentum_residual
 from .io import Progress
 from .response import RotorResponse, _distinct, solve_periodic
 
@@ -245,10 +246,10 @@ class TrimProblem:
 
         # Nondimensional loads: forces over m_ref Omega^2 R^2, moments over m_ref Omega^2 R^3.
         fs, ms = rotor.force_scale(), rotor.moment_scale()
-        rho_ref = rotor.air_density * math.pi * rotor.radius**2 * (rotor.omega * rotor.radius) ** 2
+        rho_ref = rotor.thrust_reference()
         thrust = totals["F"][2] * fs
         ct = thrust / rho_ref
-        inflow_eq = lam - mu * math.tan(case.shaft_angle) - ct / (2 * ca.sqrt(mu**2 + lam**2))
+        inflow_eq = momentum_residual(lam, mu, case.shaft_angle, ct)
         if case.inflow_model == "fixed":
             inflow_eq = lam - case.fixed_inflow
         targets = self._targets(totals, thrust, ct, fs, ms, mu, rho_ref)

@@ -70,7 +70,7 @@ def test_exact_newton_converges_quadratically():
 def test_blade_newton_converges_quadratically():
     case = make_case(rotor_raw(model=SMALL_MODEL), mu=0.15, controls_deg=(10.0, 1.0, -4.0), harmonics=2)
     rm = RotorMarch(case, inflow=0.04)
-    fun = rm.residual_fn(1 / case.rotor.omega)
+    fun = rm.residual_fn()
     q = np.zeros((rm.nb, rm.n))
     a = rm.initial_acceleration(q, q, 0.0)
     *_, info = newmark_step(fun, q, q, a, 0.0, math.radians(20.0), tol=1e-14)
@@ -87,7 +87,7 @@ def test_one_call_newton_update_is_the_newmark_step(scheme):
     # blade Jacobians, and converges as fast.
     case = make_case(rotor_raw(model=SMALL_MODEL), mu=0.15, controls_deg=(10.0, 1.0, -4.0), harmonics=2)
     rm = RotorMarch(case, inflow=0.04)
-    fun = rm.residual_fn(1 / case.rotor.omega)
+    fun = rm.residual_fn()
     q = np.zeros((rm.nb, rm.n))
     v = np.zeros_like(q)
     a = rm.initial_acceleration(q, v, 0.0)

@@ -67,7 +67,7 @@ def radau(rm, start, revs, rtol):
     def jac(tau, y):
         q, v = split(y)
         a = rm.initial_acceleration(q, v, tau)
-        r, dq, dv, m = rm.residual_fn(1 / case.rotor.omega)(q, v, a, tau)
+        r, dq, dv, m = rm.residual_fn()(q, v, a, tau)
         out = np.zeros((2 * nb * n, 2 * nb * n))
         out[: nb * n, nb * n:] = np.eye(nb * n)
         for b in range(nb):
