@@ -335,15 +335,20 @@ def _flights(rm: RotorMarch, res: MarchResult) -> np.ndarray:
     return np.array(out).T
 
 
+def _history_inputs(rm: RotorMarch, res: MarchResult, m: int, flights: np.ndarray) -> tuple:
+    """Pitch, azimuth, air velocity and parameters of blade ``m`` at every time of the march."""
+    psi = res.psi + rm.phase[m]
+    return rm.pitch(psi).T, psi.reshape(1, -1), flights, rm.p[:, m]
+
+
 def _equilibrium_accelerations(rm: RotorMarch, res: MarchResult, flights: np.ndarray) -> np.ndarray:
     """Accelerations with R(q, v, a; t) = 0 at every stored time (R is linear in a)."""
     nt = len(res.t)
     fun = rm.model.residual_mass.map(nt)
     out = np.empty_like(res.a)
+    zero = np.zeros((rm.n, nt))
     for m in range(rm.nb):
-        psi = res.psi + rm.phase[m]
-        zero = np.zeros((rm.n, nt))
-        r, da = fun(res.q[:, m].T, res.v[:, m].T, zero, rm.pitch(psi).T, psi.reshape(1, -1), flights, rm.p[:, m])
+        r, da = fun(res.q[:, m].T, res.v[:, m].T, zero, *_history_inputs(rm, res, m, flights))
         out[:, m] = _accelerations(r, da, rm.n)
     return out
 
@@ -356,8 +361,7 @@ def _loads(rm: RotorMarch, res: MarchResult, flights: np.ndarray) -> None:
     force = np.empty((nt, rm.nb, 3))
     moment = np.empty_like(force)
     for m in range(rm.nb):
-        psi = res.psi + rm.phase[m]
-        f, mo = loads(res.q[:, m].T, res.v[:, m].T, res.a[:, m].T, rm.pitch(psi).T, psi.reshape(1, -1), flights, rm.p[:, m])
+        f, mo = loads(res.q[:, m].T, res.v[:, m].T, res.a[:, m].T, *_history_inputs(rm, res, m, flights))
         force[:, m] = np.asarray(f).T * rotor.force_scale()
         moment[:, m] = np.asarray(mo).T * rotor.moment_scale()
     res.force, res.moment = force, moment
