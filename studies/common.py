@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from pathlib import Path
 
 from symrotor.io import write_text
@@ -11,6 +12,33 @@ from symrotor.io import write_text
 ROOT = Path(__file__).resolve().parents[1]
 MODELS = ROOT / "models"
 CASES = MODELS / "cases"
+
+
+#: Where the gust marches start on the gust clock, s: the paper's gust arrives 100 s after
+#: the sudden start, long after the start transient has died (docs/theory.md, section 13).
+GUST_MARCH_START = 99.0
+
+
+def march_through_gust(gust_case: str, trim_case: str, dpsi_deg: float = 2.0, **options):
+    """Trim ``trim_case``, then march ``gust_case`` with those controls from the periodic state
+    at :data:`GUST_MARCH_START` through the gust and 2 s beyond.
+
+    ``gust_case`` and ``trim_case`` name files in ``models/cases/`` (same rotor and flight,
+    the second with ``[trim]``); ``options`` go to :func:`symrotor.march.march`.
+    Returns ``(case, result)``; the result's times start at 0, i.e. at the start time.
+    """
+    from symrotor.cases import load_case
+    from symrotor.march import march, periodic_start
+    from symrotor.trim import solve_trim
+
+    trim = load_case(CASES / trim_case)
+    trimmed = solve_trim(trim, trim.trim)
+    case = load_case(CASES / gust_case).replace_controls(trimmed.controls)
+    duration = (case.gust.onset - GUST_MARCH_START) + case.gust.duration(case.flight_speed) + 2.0
+    revs = duration * case.rotor.omega / (2 * math.pi)
+    res = march(case, revs, dpsi_deg, start=periodic_start(trimmed.response), inflow=trimmed.inflow,
+                gust_time_offset=GUST_MARCH_START, **options)
+    return case, res
 
 
 def write_csv(path: Path, header: list[str], rows: list[list]) -> None:

@@ -22,14 +22,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from common import CASES, write_csv  # noqa: E402
-from symrotor.cases import load_case  # noqa: E402
+from common import GUST_MARCH_START, march_through_gust, write_csv  # noqa: E402
 from symrotor.io import save_figure  # noqa: E402
-from symrotor.march import march, periodic_start  # noqa: E402
-from symrotor.trim import solve_trim  # noqa: E402
-
-START = 99.0  # s on the gust clock
-
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -37,15 +31,9 @@ def main() -> None:
     ap.add_argument("--dpsi-deg", type=float, default=2.0)
     args = ap.parse_args()
     out = Path(args.out)
-    case = load_case(CASES / "rotor4_gust_vertical_mu015.toml")
-    trim_case = load_case(CASES / "rotor4_mu015.toml")  # same rotor and flight, with [trim]
-    trimmed = solve_trim(trim_case, trim_case.trim)
-    case = case.replace_controls(trimmed.controls)
-    duration = (case.gust.onset - START) + case.gust.duration(case.flight_speed) + 2.0
-    revs = duration * case.rotor.omega / (2 * np.pi)
-    res = march(case, revs, args.dpsi_deg, start=periodic_start(trimmed.response), inflow=trimmed.inflow,
-                gust_time_offset=START, progress=sys.stderr.isatty())
-    t = res.t + START
+    case, res = march_through_gust("rotor4_gust_vertical_mu015.toml", "rotor4_mu015.toml", args.dpsi_deg,
+                                   progress=sys.stderr.isatty())
+    t = res.t + GUST_MARCH_START
     sl = slice(0, case.rotor.discretisation.flap_modes)
     tip = res.q[:, 0, sl].sum(axis=1)
     vg, _ = case.gust.velocity(t, case.flight_speed)

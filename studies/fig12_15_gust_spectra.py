@@ -24,14 +24,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from common import CASES, MODELS, write_csv  # noqa: E402
+from common import MODELS, march_through_gust, write_csv  # noqa: E402
 from symrotor.cabin import CabinTransfer, hub_load_vector  # noqa: E402
-from symrotor.cases import load_case  # noqa: E402
 from symrotor.io import save_figure  # noqa: E402
-from symrotor.march import march, periodic_start  # noqa: E402
-from symrotor.trim import solve_trim  # noqa: E402
 
-START = 99.0
 FIGURES = ((12, "vertical", 0.05), (13, "vertical", 0.15), (14, "horizontal", 0.05), (15, "horizontal", 0.15))
 
 
@@ -42,14 +38,7 @@ def main() -> None:
     cabin = CabinTransfer(MODELS / "fuselage_truss.toml", [("port", "z")])
     for fig_no, direction, mu in FIGURES:
         tag = f"mu{int(mu * 100):03d}"
-        case = load_case(CASES / f"rotor4_gust_{direction}_{tag}.toml")
-        trim_case = load_case(CASES / f"rotor4_{tag}.toml")
-        trimmed = solve_trim(trim_case, trim_case.trim)
-        case = case.replace_controls(trimmed.controls)
-        duration = (case.gust.onset - START) + case.gust.duration(case.flight_speed) + 2.0
-        revs = duration * case.rotor.omega / (2 * np.pi)
-        res = march(case, revs, 2.0, start=periodic_start(trimmed.response), inflow=trimmed.inflow,
-                    gust_time_offset=START, compiled=True)
+        case, res = march_through_gust(f"rotor4_gust_{direction}_{tag}.toml", f"rotor4_{tag}.toml", compiled=True)
         dt = res.t[1] - res.t[0]
         loads = hub_load_vector(res.hub, slice(0, -1)).T  # whole revolutions
         loads = loads - loads.mean(axis=0)  # the static part is not vibration
