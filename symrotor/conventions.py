@@ -44,20 +44,8 @@ Pitch ``theta = theta_0 + theta_1c cos(psi) + theta_1s sin(psi)`` is nose up pos
 
 from __future__ import annotations
 
-import math
-
 #: Standard acceleration of gravity, m/s^2 (used only to express accelerations in g).
 G0 = 9.80665
 
 #: The field names of a blade, in the order of the generalised coordinates.
 FIELDS = ("flap", "lag", "torsion")
-
-
-def deg2rad(x_deg: float) -> float:
-    """Convert degrees to radians."""
-    return math.radians(x_deg)
-
-
-def rad2deg(x_rad: float) -> float:
-    """Convert radians to degrees."""
-    return math.degrees(x_rad)
