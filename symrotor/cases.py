@@ -4,6 +4,7 @@ A case file is TOML (keys in ``docs/data.md``):
 
 ```toml
 rotor = "../rotor_4blade.toml"      # path relative to this file
+fuselage = "../fuselage_truss.toml" # optional: the airframe of `symrotor vibration`
 [flight]
 mu = 0.15                           # advance ratio V cos(alpha_s) / (Omega R)
 shaft_angle_deg = 3.0               # nose down positive
@@ -29,6 +30,7 @@ harmonics = 12                      # per blade, time-spectral
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -77,7 +79,7 @@ TRIM_FIELDS = {
     "objective": Field(str, "", choices=OBJECTIVES, required=False, default="least_control"),
 }
 TRIM_VALUE_KEY = {"gross_mass": "gross_mass_kg", "thrust": "thrust_N", "CT": "CT"}
-TOP_LEVEL = ("rotor", "flight", "controls", "inflow", "overrides", "gust", "solver", "trim")
+TOP_LEVEL = ("rotor", "fuselage", "flight", "controls", "inflow", "overrides", "gust", "solver", "trim")
 
 
 def swashplate_pitch(theta0, theta1c, theta1s, psi, spin: float = 1.0) -> tuple:
@@ -151,6 +153,9 @@ class Case:
         Newton tolerance on the residual's infinity norm.
     trim : TrimSpec or None
         The targets of the case's ``[trim]`` table, if any.
+    fuselage : str or None
+        The fuselage file the case names (``fuselage``, resolved from the case's
+        directory, not read here), the airframe of its cabin vibration; None if it names none.
     """
 
     source: str
@@ -164,6 +169,7 @@ class Case:
     harmonics: int
     tolerance: float
     trim: TrimSpec | None = None
+    fuselage: str | None = None
 
     @property
     def flight_speed(self) -> float:
@@ -205,6 +211,7 @@ def load_case(path: str | Path) -> Case:
     if not isinstance(overrides, list):
         raise InputError(source, "overrides", "must be an array of tables ([[overrides]])")
     rotor = parse_rotor(load_toml(rotor_path), str(rotor_path), overrides, source)
+    fuselage = _fuselage_path(source, path, raw) if "fuselage" in raw else None
 
     flight = _table(source, raw, "flight", FLIGHT_FIELDS)
     if "controls" in raw or "trim" not in raw:
@@ -223,7 +230,14 @@ def load_case(path: str | Path) -> Case:
         controls=Controls(*(math.radians(controls[f"{name}_deg"]) for name in CONTROL_NAMES)),
         inflow_model=inflow["model"], fixed_inflow=inflow.get("lambda"),
         gust=Gust(**gust) if gust else None, harmonics=harmonics, tolerance=solver["tolerance"], trim=trim,
+        fuselage=fuselage,
     )
+
+
+def _fuselage_path(source: str, path: Path, raw: dict) -> str:
+    """The fuselage file a case names, relative to the case file. Only the cabin-vibration
+    analyses read it (and say if it is missing), so a case copied without it still runs."""
+    return os.path.normpath(path.parent / check_value(source, "fuselage", raw["fuselage"], Field(str)))
 
 
 def _trim_spec(source: str, raw: dict) -> TrimSpec:

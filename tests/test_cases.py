@@ -34,6 +34,9 @@ def test_shipped_cases_load_and_carry_table4(models_dir):
             assert case.rotor.blades[0].lift_slope == pytest.approx(1.025 * case.rotor.blades[1].lift_slope)
         if "gust" in f.stem:
             assert case.gust.direction in f.stem and case.gust.length == pytest.approx(25 * 4.5)
+        # The four-bladed cases name the airframe of their cabin vibration; the truss carries
+        # the four-bladed rotor's mass at its hub, so the two-bladed ones name none.
+        assert case.fuselage == (str(models_dir / "fuselage_truss.toml") if key[0] == "rotor4" else None)
 
 
 def _case_text(models_dir):
@@ -46,6 +49,7 @@ def _case_text(models_dir):
     (('model = "momentum"', 'model = "fixed"'), "inflow.lambda", "missing"),
     (('model = "momentum"', 'model = "vortex"'), "inflow.model", "'momentum', 'fixed'"),
     (('rotor = "../rotor_4blade.toml"', 'rotor = "../nope.toml"'), "rotor", "not found"),
+    (('fuselage = "../fuselage_truss.toml"', "fuselage = 3"), "fuselage", "must be a string"),
     (("[controls]", "[controls]\ntheta2c_deg = 1.0"), "controls.theta2c_deg", "unknown key"),
     (("[inflow]", '[gust]\ndirection = "sideways"\namplitude = 1.0\nonset = 0.0\nlength = 10.0\n[inflow]'),
      "gust.direction", "'vertical', 'horizontal'"),
@@ -58,8 +62,10 @@ def test_bad_case_files(models_dir, tmp_path, edit, field, words):
     text = _case_text(models_dir)
     assert edit[0] in text
     path = tmp_path / "case.toml"
-    path.write_text(text.replace(*edit, 1).replace("../rotor_4blade.toml", str(models_dir / "rotor_4blade.toml"))
-                    if "nope" not in edit[1] else text.replace(*edit, 1))
+    text = text.replace(*edit, 1)
+    for name in ("rotor_4blade", "fuselage_truss"):  # the paths are relative to the case file
+        text = text.replace(f"../{name}.toml", str(models_dir / f"{name}.toml"))
+    path.write_text(text)
     with pytest.raises(InputError) as info:
         load_case(path)
     assert str(info.value).startswith(f"{path}: field '{field}': ")

@@ -7,8 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..fe.analysis import FuselageSurvey, fuselage_survey
-from ..fe.model import DIRECTIONS, FuselageModel, load_fuselage
+from ..fe.analysis import FuselageSurvey, fuselage_survey, modal_damping
+from ..fe.model import DAMPING_FIELD, DIRECTIONS, FuselageModel, load_fuselage
 from .harness import Field, JsonResult, Progress, argument
 
 NAME = "fuselage"
@@ -26,7 +26,8 @@ def add_arguments(p) -> None:
     p.add_argument("--modes", type=int, default=30, help="number of modes, rigid-body modes included (default 30)")
     p.add_argument("--frf", default=None, metavar="OUT:DIR,IN:DIR",
                    help="accelerance sweep 0-60 Hz, e.g. port:z,hub:z (DIR one of x y z rx ry rz)")
-    p.add_argument("--damping", type=float, default=0.0, help="modal damping ratio of the FRF (default 0)")
+    p.add_argument("--damping", type=float, default=None,
+                   help="modal damping ratio of the FRF, in [0, 1) (default the file's [modal] damping, else 0)")
     p.add_argument("--plot", default=None, help="write the FRF magnitude (log scale) as PNG")
     p.add_argument("--export-bdf", default=None, help="write the model as a Nastran SOL 103 bulk data file")
 
@@ -117,7 +118,8 @@ def sweep_pair(model: FuselageModel, text: str) -> tuple:
 def run(args, progress: Progress) -> FuselageOutput:
     model = load_fuselage(args.model)
     count = argument("--modes", args.modes, Field(int, "", 7, model.n_dof))
-    zeta = argument("--damping", args.damping, Field(float, "", 0.0, 1.0))
+    given = None if args.damping is None else argument("--damping", args.damping, DAMPING_FIELD)
+    zeta, _ = modal_damping(model, given, 0.0)  # undamped unless asked: the paper's eq. 3
     text = args.frf or (DEFAULT_SWEEP if args.plot else None)
     pair = sweep_pair(model, text) if text else None
     progress.stage(f"{len(model.elements)} elements, {model.n_dof} DOFs: {count} natural modes"

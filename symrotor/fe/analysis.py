@@ -18,6 +18,9 @@ from .frf import modal_frf, residual_flexibility
 from .modal import Modes, natural_modes
 from .model import FuselageModel
 
+#: Where a modal damping ratio came from (:func:`modal_damping`).
+DAMPING_SOURCES = ("argument", "fuselage file", "default")
+
 #: Modes an accelerance sums; the rest enter through the residual flexibility.
 FRF_MODES = 100
 #: The frequencies of a fuselage sweep, Hz.
@@ -27,6 +30,20 @@ SWEEP_HZ = np.linspace(0.0, 60.0, 1201)
 def accelerance_unit(input_direction: str) -> str:
     """Unit of an accelerance per a force (x, y, z) or per a moment (rx, ry, rz)."""
     return "(m/s^2)/N" if input_direction in "xyz" else "(m/s^2)/(N m)"
+
+
+def modal_damping(model: FuselageModel, given: float | None, default: float) -> tuple[float, str]:
+    """The modal damping ratio of an analysis and where it came from.
+
+    ``given`` (a command-line value, already checked) wins, then the file's ``[modal]
+    damping``, then the analysis's ``default``. Returns ``(ratio, source)`` with source one
+    of :data:`DAMPING_SOURCES`.
+    """
+    if given is not None:
+        return float(given), "argument"
+    if model.damping is not None:
+        return model.damping, "fuselage file"
+    return float(default), "default"
 
 
 class Accelerance:

@@ -8,7 +8,10 @@ inertia) at nodes or named points, ``[points]`` names nodes (any names: the mode
 needs none; the analyses ask for the points they use, such as ``hub``), optional
 ``[[supports]]`` hold DOFs of nodes (free-free by default), ``[structure] mass`` sets the
 total mass of the beam elements: their material density is scaled to it, so that the truss
-carries the mass of the skins, frames and fittings it stands for. Validation names the file
+carries the mass of the skins, frames and fittings it stands for; optional ``[modal]
+damping`` is the modal damping ratio of the elastic modes that analyses of this airframe
+use unless told otherwise (in [0, 1); unset, each analysis has its own default). Validation
+names the file
 and the field of the first problem: unknown keys or names, missing sections, zero-length
 elements, disconnected parts, nodes without stiffness.
 """
@@ -74,6 +77,9 @@ class FuselageModel:
         Node index by point name.
     supports : list of int
         Global DOFs held fixed (empty: free-free).
+    damping : float or None
+        Modal damping ratio of the elastic modes from ``[modal] damping``, or None if the
+        file sets none.
     """
 
     source: str
@@ -84,6 +90,7 @@ class FuselageModel:
     masses: list
     points: dict = field(default_factory=dict)
     supports: list = field(default_factory=list)
+    damping: float | None = None
 
     @property
     def free(self) -> bool:
@@ -167,7 +174,11 @@ def _materials_and_sections(source: str, raw: dict) -> dict:
     return out
 
 
-TOP = ("materials", "sections", "truss", "nodes", "elements", "masses", "points", "structure", "supports")
+TOP = ("materials", "sections", "truss", "nodes", "elements", "masses", "points", "structure", "supports", "modal")
+#: A modal damping ratio, a fraction of critical: [0, 1) (an airframe is far below critical).
+DAMPING_FIELD = Field(float, "", 0.0, 1.0, high_open=True)
+#: ``[modal]``: the damping ratio of every elastic mode.
+MODAL_FIELDS = {"damping": replace(DAMPING_FIELD, required=False)}
 
 
 def _node_list(source: str, raw: dict, nodes: list) -> tuple[list, dict, np.ndarray]:
@@ -270,7 +281,8 @@ def parse_fuselage(raw: dict, source: str) -> FuselageModel:
     points = _point_table(source, raw, points, index)
     masses = _mass_list(source, raw, points, index)
     supports = _support_list(source, raw, points, index)
-    model = FuselageModel(source, names, xyz, sections, elements, masses, points, supports)
+    modal = check_table(source, "modal", raw.get("modal", {}), MODAL_FIELDS)
+    model = FuselageModel(source, names, xyz, sections, elements, masses, points, supports, modal.get("damping"))
     check_connectivity(model)
     structure = check_table(source, "structure", raw.get("structure", {}), {"mass": Field(float, "kg", **POS, required=False)})
     if "mass" in structure:
