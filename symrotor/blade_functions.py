@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .codegen import cache_dir, cache_key, compiled_functions, shared_subexpressions
+from .codegen import cache_dir, cache_key, compiled_functions, is_cached, shared_subexpressions
 from .discretisation import BladeDiscretisation
 
 #: The inputs of the residual and of everything evaluated along a motion.
@@ -168,12 +168,21 @@ class BladeFunctions:
         if missing:
             funs = {n: self.function(n) for n in missing}
             if compiled:
-                key = cache_key("blade", type(self).__name__, self.disc)
-                funs, _ = compiled_functions(funs, key, ("root_loads",), announce)
+                funs, _ = compiled_functions(funs, self.library_key(), ("root_loads",), announce)
             else:
                 funs = {n: shared_subexpressions(f) for n, f in funs.items()}
             self._fast.update({(n, where): f for n, f in funs.items()})
         return {n: self._fast[(n, where)] for n in names}
+
+    def library_key(self) -> str:
+        """The key of this model structure's compiled libraries."""
+        return cache_key("blade", type(self).__name__, self.disc)
+
+    def fast_is_cached(self, names: tuple) -> bool:
+        """Whether :meth:`fast` would load every Function ``names`` compiled without compiling
+        (their libraries are in the cache), e.g. to choose the virtual machine instead."""
+        key = self.library_key()
+        return all(is_cached(BLADE_FUNCTIONS[n].name, f"{key}-{n}") for n in names)
 
     def tip_deflection(self, q: np.ndarray) -> dict:
         """Tip deflections of coordinates ``q`` (:meth:`BladeDiscretisation.tip_deflection`).

@@ -64,6 +64,16 @@ def cache_dir() -> Path:
     return Path(base) / "symrotor"
 
 
+def library_path(name: str, key: str) -> Path:
+    """Where the library of Functions ``name`` with cache key ``key`` is (or would be) cached."""
+    return cache_dir() / f"{name}-{key}.so"
+
+
+def is_cached(name: str, key: str) -> bool:
+    """Whether that library is built and a compiler is there to have built it (no compiling)."""
+    return compiler() is not None and library_path(name, key).exists()
+
+
 def compiler() -> str | None:
     """The C compiler to use (``$CC``, ``gcc``, ``cc``), or None."""
     for cand in (os.environ.get("CC"), "gcc", "cc", "clang"):
@@ -126,7 +136,7 @@ def _libraries(jobs: dict, announce=None) -> dict[str, tuple[Path | None, dict]]
     directory.mkdir(parents=True, exist_ok=True)
     out, missing = {}, []
     for label, (name, key, _) in jobs.items():
-        lib = directory / f"{name}-{key}.so"
+        lib = library_path(name, key)
         out[label] = (lib, {"library": str(lib), "cached": lib.exists(), "generate_s": 0.0, "compile_s": 0.0})
         if not lib.exists():
             missing.append(label)

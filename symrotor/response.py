@@ -123,10 +123,14 @@ class RotorResponse:
         return contributions(roots, self.case.rotor.root_offset, self.n_max, with_torsion)
 
 
+#: The blade Functions of the periodic solver (compiled together by :meth:`BladeFunctions.fast`).
+PERIODIC_FUNCTIONS = ("jacobians", "root_loads", "root_loads_modal")
+
+
 @lru_cache(maxsize=8)
 def _mapped(model: BladeFunctions, k: int, compiled: bool) -> tuple[ca.Function, ca.Function, ca.Function]:
     """The blade Functions mapped over K collocation points (the fast path: :meth:`BladeFunctions.fast`)."""
-    fast = model.fast(("jacobians", "root_loads", "root_loads_modal"), compiled)
+    fast = model.fast(PERIODIC_FUNCTIONS, compiled)
     return fast["jacobians"].map(k), fast["root_loads"].map(k), fast["root_loads_modal"].map(k)
 
 

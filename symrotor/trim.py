@@ -46,6 +46,9 @@ from .targets import ATTITUDES, CONTROL_NAMES, OBJECTIVES, THRUST_KINDS, TrimSpe
 __all__ = ["ATTITUDES", "CONTROL_NAMES", "OBJECTIVES", "THRUST_KINDS", "TrimProblem", "TrimResult", "TrimSpec",
            "TrimUnknowns", "solve_trim"]
 
+#: The blade Functions of the trim's NLP (compiled together by :meth:`BladeFunctions.fast`);
+#: the periodic re-solve at the trimmed controls adds those of the periodic solver.
+TRIM_FUNCTIONS = ("sensitivities", "root_loads")
 #: Scales that make the constraints of order one (IPOPT's tolerances are absolute): a force
 #: target is divided by the thrust of this C_T (and at least by 1 N), ...
 FORCE_SCALE_CT = 0.005
@@ -231,7 +234,7 @@ class TrimProblem:
         d = differentiation_matrix(h)
         pitch = ca.vertcat(*swashplate_pitch(ctrl[0], ctrl[1], ctrl[2], psi_row))
         flight = ca.repmat(ca.vertcat(*steady_flight(mu, lam)), 1, u.n_samples)
-        fast = model.fast(("sensitivities", "root_loads"), self.compiled, self.announce)
+        fast = model.fast(TRIM_FUNCTIONS, self.compiled, self.announce)
         loads_map, sens_map = fast["root_loads"].map(u.n_samples), fast["sensitivities"].map(u.n_samples)
         assemble = _collocation_sensitivities(u.n_dof, h)
         residuals, jac_rows, loads = [], [], []
