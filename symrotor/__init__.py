@@ -37,7 +37,9 @@ Fuselage and cabin
     :mod:`~symrotor.comfort` (ISO 2631-1 weightings and comfort), :mod:`~symrotor.vibration`
     (seat vibration from hub loads, and its comfort).
 Application
-    :mod:`~symrotor.simio` (march files), :mod:`~symrotor.plotting`, :mod:`symrotor.cli`
+    :mod:`~symrotor.simio` (march files), :mod:`~symrotor.cabin_vibration` (the cabin
+    vibration of a case or a march: the drivers of ``symrotor vibration``),
+    :mod:`~symrotor.plotting`, :mod:`symrotor.cli`
     (the ``symrotor`` command: a harness and one module per command).
 """
 

@@ -1,4 +1,4 @@
-"""Figures: the fan (Campbell) diagram of a rotating blade, FRF magnitudes.
+"""Figures: the fan (Campbell) diagram of a rotating blade, FRF magnitudes, cabin vibration records.
 
 Figures are drawn on :class:`matplotlib.figure.Figure` objects with the Agg canvas, so
 nothing here selects a global backend (importing this module leaves ``pyplot`` alone).
@@ -88,3 +88,44 @@ def frf_plot(freq_hz: np.ndarray, magnitude: np.ndarray, target: str | Path, tit
     ax.grid(alpha=0.3, which="both")
     fig.tight_layout()
     save_figure(fig, target, dpi=130)
+
+
+def vibration_plots(t: np.ndarray, acceleration: np.ndarray, freq_hz: np.ndarray, amplitude: np.ndarray,
+                    points: tuple, rotor_speed: float, time_target: str | Path, spectrum_target: str | Path,
+                    per_rev: tuple = (1, 2, 4, 8)) -> None:
+    """Acceleration records and amplitude spectra at fuselage points, one row per point, as PNG.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Times, s.
+    acceleration : numpy.ndarray
+        (samples, points, 3) x, y, z acceleration, m/s^2.
+    freq_hz, amplitude : numpy.ndarray
+        Line frequencies, Hz, and (lines, points, 3) peak amplitudes, m/s^2.
+    rotor_speed : float
+        rad/s; places the ``per_rev`` lines on the spectra.
+    """
+    rev = rotor_speed / (2 * np.pi)
+    for target, spectrum in ((time_target, False), (spectrum_target, True)):
+        fig = Figure(figsize=(8, 2.4 * len(points) + 0.6))
+        FigureCanvasAgg(fig)
+        axes = fig.subplots(len(points), 1, squeeze=False, sharex=True)[:, 0]
+        for i, (ax, point) in enumerate(zip(axes, points)):
+            for j, d in enumerate("xyz"):
+                if spectrum:
+                    ax.semilogy(freq_hz, np.maximum(amplitude[:, i, j], 1e-12), lw=0.9, label=d)
+                else:
+                    ax.plot(t, acceleration[:, i, j], lw=0.8, label=d)
+            if spectrum:
+                for n in per_rev:
+                    ax.axvline(n * rev, color="0.7", ls=":", lw=0.8)
+                ax.set_xlim(0, max(per_rev) * rev * 1.25)
+            ax.set_ylabel(f"{point} [m/s^2]")
+            ax.grid(alpha=0.3, which="both")
+            ax.legend(loc="upper right", fontsize=7, ncol=3)
+        axes[-1].set_xlabel("frequency [Hz]" if spectrum else "time [s]")
+        axes[0].set_title("amplitude spectrum (lines of the record)" if spectrum else "acceleration, mean removed",
+                          fontsize=9)
+        fig.tight_layout()
+        save_figure(fig, target, dpi=120)

@@ -12,7 +12,7 @@ from symrotor.cli import COMMANDS, main
 from symrotor.fe.assembly import assemble
 from symrotor.fe.model import load_fuselage
 
-from conftest import (SMALL_MODEL, SOFT_BLADE, SOFT_MODEL, STIFF_BLADE, hover_thrust_coefficient,
+from conftest import (MODELS, SMALL_MODEL, SOFT_BLADE, SOFT_MODEL, STIFF_BLADE, hover_thrust_coefficient,
                       rigid_body_accelerance, rotor_raw, write_toml)
 
 
@@ -176,8 +176,20 @@ def _fuselage(tmp_path, models_dir):
     return [model_file, "--modes", 7, "--frf", "port:z,hub:z"], check
 
 
+def _vibration(tmp_path):
+    _, case = _small_case(tmp_path, blade=STIFF_BLADE, **HOVER_8_DEG)
+
+    def check(out):
+        # A symmetric rotor in hover loads the hub steadily (axial symmetry): no harmonic, so
+        # the cabin does not vibrate and the ride is "not uncomfortable".
+        for p in out["points"]:
+            assert max(h["amplitude_ms2"] for d in "xyz" for h in p["harmonics"][d]) < 1e-12
+            assert p["total_value_ms2"] < 1e-12 and p["comfort"] == ["not uncomfortable"]
+    return [case, "--fuselage", MODELS / "fuselage_truss.toml"], check
+
+
 IN_PROCESS = {"modes": _modes, "response": _response, "trim": _trim, "stability": _stability,
-              "simulate": _simulate, "fuselage": _fuselage}
+              "simulate": _simulate, "fuselage": _fuselage, "vibration": _vibration}
 
 
 def test_every_subcommand_is_run_in_process():
