@@ -19,12 +19,13 @@ CASES = MODELS / "cases"
 GUST_MARCH_START = 99.0
 
 
-def march_through_gust(gust_case: str, trim_case: str, dpsi_deg: float = 2.0, **options):
+def march_through_gust(gust_case: str, trim_case: str, dpsi_deg: float = 2.0, method: str = "radau", **options):
     """Trim ``trim_case``, then march ``gust_case`` with those controls from the periodic state
     at :data:`GUST_MARCH_START` through the gust and 2 s beyond.
 
     ``gust_case`` and ``trim_case`` name files in ``models/cases/`` (same rotor and flight,
-    the second with ``[trim]``); ``options`` go to :func:`symrotor.simulation.simulate`.
+    the second with ``[trim]``); ``method`` (the fast Radau route by default; output every
+    ``dpsi_deg``) and ``options`` go to :func:`symrotor.simulation.simulate`.
     Returns ``(case, result)``; the result's times start at 0, i.e. at the start time.
     """
     from symrotor.cases import load_case
@@ -34,7 +35,7 @@ def march_through_gust(gust_case: str, trim_case: str, dpsi_deg: float = 2.0, **
     duration = (case.gust.onset - GUST_MARCH_START) + case.gust.duration(case.flight_speed) + 2.0
     revs = duration * case.rotor.omega / (2 * math.pi)
     sim = simulate(case, revs, dpsi_deg, start="trim", trim_case=load_case(CASES / trim_case),
-                   gust_time_offset=GUST_MARCH_START, **options)
+                   gust_time_offset=GUST_MARCH_START, method=method, **options)
     return sim.start.case, sim.result
 
 

@@ -4,13 +4,14 @@ rotor's airframe through a vertical (Figs 12-13) and a horizontal (front, Figs 1
 
 The trimmed rotor (Table 4 collective, zero hub moments) is marched from its periodic state
 at t = 99 s on the gust clock (the gust arrives 100 s after the sudden start), through the
-gust and 2 s beyond, in 2 deg steps with compiled code. The hub-load histories are Fourier
-transformed over the record and passed through the truss accelerance (eq. 4); the
+gust and 2 s beyond (the default Radau route, output every 2 deg). The hub-load histories
+are Fourier transformed over the record and passed through the truss accelerance (eq. 4,
+:func:`symrotor.vibration.transient_vibration`); the
 amplitude spectrum of the port vertical acceleration is drawn 0-60 Hz. The symmetric rotor
 without gust has only the 4/rev line (28.3 Hz) and its multiples.
 
 Run: ``python studies/fig12_15_gust_spectra.py [--out DIR]`` (the first run compiles the
-blade Jacobians, minutes); writes PNG and CSV per figure.
+march, under a minute); writes PNG and CSV per figure.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from common import MODELS, march_through_gust, write_csv  # noqa: E402
-from symrotor.cabin import CabinTransfer, hub_load_vector  # noqa: E402
+from symrotor.vibration import transfer_for, transient_vibration  # noqa: E402
 from symrotor.io import save_figure  # noqa: E402
 
 FIGURES = ((12, "vertical", 0.05), (13, "vertical", 0.15), (14, "horizontal", 0.05), (15, "horizontal", 0.15))
@@ -35,20 +36,17 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out")
     out = Path(ap.parse_args().out)
-    cabin = CabinTransfer(MODELS / "fuselage_truss.toml", [("port", "z")])
+    cabin = transfer_for(MODELS / "fuselage_truss.toml", ["port"], zeta=0.0)  # undamped, as the paper
     for fig_no, direction, mu in FIGURES:
         tag = f"mu{int(mu * 100):03d}"
-        case, res = march_through_gust(f"rotor4_gust_{direction}_{tag}.toml", f"rotor4_{tag}.toml", compiled=True)
-        dt = res.t[1] - res.t[0]
-        loads = hub_load_vector(res.hub, slice(0, -1)).T  # whole revolutions
-        loads = loads - loads.mean(axis=0)  # the static part is not vibration
-        spec = np.fft.rfft(loads, axis=0) * 2 / len(loads)
-        freq = np.fft.rfftfreq(len(loads), dt)
-        keep = (freq > 0) & (freq <= 60.0)
-        h = cabin.accelerance(2 * np.pi * freq[keep])[:, 0, :]
-        acc = np.abs(np.einsum("fi,fi->f", h, spec[keep]))
+        case, res = march_through_gust(f"rotor4_gust_{direction}_{tag}.toml", f"rotor4_{tag}.toml")
+        # Whole revolutions (the last sample is the first one period on), mean removed.
+        point, freq, _ = transient_vibration(res.t[:-1], {k: v[:-1] for k, v in res.hub.items()}, cabin, ["port"])
+        keep = freq <= 60.0
+        acc = np.abs(point[0].acceleration["z"][keep])
+        freq = freq[keep]
         fig, ax = plt.subplots(figsize=(8, 4))
-        ax.semilogy(freq[keep], acc, lw=0.8)
+        ax.semilogy(freq, acc, lw=0.8)
         ax.axvline(4 * case.rotor.omega / (2 * np.pi), color="0.6", ls=":", lw=0.8)
         ax.set_xlabel("frequency [Hz]")
         ax.set_ylabel("port vertical acceleration [m/s^2]")
@@ -58,9 +56,9 @@ def main() -> None:
         save_figure(fig, out / f"fig{fig_no:02d}_gust_spectrum.png", dpi=130)
         plt.close(fig)
         write_csv(out / f"fig{fig_no:02d}_gust_spectrum.csv", ["frequency_hz", "port_z_m_s2"],
-                  [[f, a] for f, a in zip(freq[keep], acc)])
-        low = acc[freq[keep] < 20].max()
-        four = acc[np.argmin(np.abs(freq[keep] - 4 * case.rotor.omega / (2 * np.pi)))]
+                  [[f, a] for f, a in zip(freq, acc)])
+        low = acc[freq < 20].max()
+        four = acc[np.argmin(np.abs(freq - 4 * case.rotor.omega / (2 * np.pi)))]
         print(f"Fig. {fig_no}: {len(res.t) - 1} steps in {res.wall_time:.1f} s; peak below 20 Hz {low:.4g} m/s^2, "
               f"at 4/rev {four:.4g} m/s^2; stopped: {res.stopped}", flush=True)
 

@@ -16,11 +16,11 @@ from pathlib import Path
 import numpy as np
 
 from common import CASES, MODELS, markdown_table, write_csv
-from symrotor.cabin import CabinTransfer, hub_load_vector
 from symrotor.cases import load_case
 from symrotor.conventions import G0
 from symrotor.io import write_text
 from symrotor.response import solve_periodic
+from symrotor.vibration import periodic_vibration, transfer_for
 
 # The paper's Tables 5 (mu = 0.05) and 6 (mu = 0.15): vertical acceleration, g.
 PAPER = {(0.05, 1): (0.01480, 0.0152), (0.05, 4): (0.0009, 0.0009),
@@ -31,15 +31,16 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out")
     out = Path(ap.parse_args().out)
-    cabin = CabinTransfer(MODELS / "fuselage_truss.toml", [("port", "z"), ("starboard", "z")])
+    points = ["port", "starboard"]
+    cabin = transfer_for(MODELS / "fuselage_truss.toml", points, zeta=0.0)  # undamped, as the paper
     rows = []
     for mu in (0.05, 0.15):
         for name in ("asym", "sym"):
             tag = f"rotor4_{'asym_' if name == 'asym' else ''}mu{int(mu * 100):03d}.toml"
             case = load_case(CASES / tag)
-            hub = solve_periodic(case).hub_harmonics()
-            for n in (1, 4):
-                acc = np.abs(cabin.acceleration(n * case.rotor.omega, hub_load_vector(hub, n))) / G0
+            seats = periodic_vibration(solve_periodic(case).hub_harmonics(), case.rotor.omega, cabin, points, (1, 4))
+            for j, n in enumerate((1, 4)):
+                acc = np.array([abs(p.acceleration["z"][j]) for p in seats]) / G0
                 paper = PAPER[(mu, n)] if name == "asym" else ("", "")
                 rows.append([mu, name, n, float(acc[0]), float(acc[1]), *paper])
                 print(f"mu {mu:.2f} {name:4s} {n}/rev: port {acc[0]:.5f} g, starboard {acc[1]:.5f} g  (paper {paper})", flush=True)

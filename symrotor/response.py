@@ -123,11 +123,16 @@ class RotorResponse:
         return contributions(roots, self.case.rotor.root_offset, self.n_max, with_torsion)
 
 
+#: The blade Functions of the periodic solver, the trim and Floquet: one compiled set serves
+#: all three (the sensitivities carry the Jacobians the solver needs and those of the trim).
+PERIODIC_FUNCTIONS = ("sensitivities", "root_loads", "root_loads_modal")
+
+
 @lru_cache(maxsize=8)
 def _mapped(model: BladeFunctions, k: int, compiled: bool) -> tuple[ca.Function, ca.Function, ca.Function]:
     """The blade Functions mapped over K collocation points (the fast path: :meth:`BladeFunctions.fast`)."""
-    fast = model.fast(("jacobians", "root_loads", "root_loads_modal"), compiled)
-    return fast["jacobians"].map(k), fast["root_loads"].map(k), fast["root_loads_modal"].map(k)
+    fast = model.fast(PERIODIC_FUNCTIONS, compiled)
+    return fast["sensitivities"].map(k), fast["root_loads"].map(k), fast["root_loads_modal"].map(k)
 
 
 @lru_cache(maxsize=16)
@@ -199,7 +204,7 @@ def solve_blade(model: BladeFunctions, p: np.ndarray, pitch: np.ndarray, flight:
     res = np.inf
     for it in range(max_iter + 1):
         qd, qdd = spin * d @ q, spin**2 * d2 @ q
-        r, a, b, c = (np.asarray(x) for x in jac_fun(q.T, qd.T, qdd.T, pitch.T, psi, flight.T, p))
+        r, a, b, c = (np.asarray(x) for x in jac_fun(q.T, qd.T, qdd.T, pitch.T, psi, flight.T, p)[:4])
         r = r.T.ravel()
         res = float(np.max(np.abs(r)))
         if not np.isfinite(res):

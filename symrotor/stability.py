@@ -26,7 +26,7 @@ from .gust import steady_flight
 from .harmonics import interpolate
 from .io import Progress
 from .modes import dominant_field, field_shares
-from .response import solve_periodic
+from .response import PERIODIC_FUNCTIONS, solve_periodic
 from .trim import solve_trim
 
 
@@ -77,9 +77,9 @@ def system_matrices(model: BladeFunctions, p, q_samples: np.ndarray, pitch_fn, f
         Azimuths at which to evaluate ``A``.
     """
     q, qd, qdd = interpolate(q_samples, psi, spin)
-    jac = model.fast(("jacobians",), compile_default())["jacobians"].map(len(psi))
+    jac = model.fast(PERIODIC_FUNCTIONS, compile_default())["sensitivities"].map(len(psi))
     flights = np.tile(flight, (len(psi), 1))
-    _, a, b, c = (np.asarray(x) for x in jac(q.T, qd.T, qdd.T, pitch_fn(psi).T, psi.reshape(1, -1), flights.T, p))
+    _, a, b, c = (np.asarray(x) for x in jac(q.T, qd.T, qdd.T, pitch_fn(psi).T, psi.reshape(1, -1), flights.T, p)[:4])
     n = q.shape[1]
     return [_first_order(c[:, i * n:(i + 1) * n], b[:, i * n:(i + 1) * n], a[:, i * n:(i + 1) * n])
             for i in range(len(psi))]

@@ -40,7 +40,7 @@ from .harmonics import collocation_points, differentiation_matrix
 from .hubloads import mean_hub_loads, root_components
 from .inflow import inflow_equation
 from .io import Progress
-from .response import RotorResponse, collocation_jacobian, solve_periodic
+from .response import PERIODIC_FUNCTIONS, RotorResponse, collocation_jacobian, solve_periodic
 from .targets import ATTITUDES, CONTROL_NAMES, OBJECTIVES, THRUST_KINDS, TrimSpec
 
 __all__ = ["ATTITUDES", "CONTROL_NAMES", "OBJECTIVES", "THRUST_KINDS", "TrimProblem", "TrimResult", "TrimSpec",
@@ -231,7 +231,7 @@ class TrimProblem:
         d = differentiation_matrix(h)
         pitch = ca.vertcat(*swashplate_pitch(ctrl[0], ctrl[1], ctrl[2], psi_row))
         flight = ca.repmat(ca.vertcat(*steady_flight(mu, lam)), 1, u.n_samples)
-        fast = model.fast(("sensitivities", "root_loads"), self.compiled, self.announce)
+        fast = model.fast(PERIODIC_FUNCTIONS, self.compiled, self.announce)
         loads_map, sens_map = fast["root_loads"].map(u.n_samples), fast["sensitivities"].map(u.n_samples)
         assemble = _collocation_sensitivities(u.n_dof, h)
         residuals, jac_rows, loads = [], [], []

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .cabin import CabinTransfer, hub_load_vector
+from .fe.analysis import FRF_MODES
 from .comfort import comfort_labels, vibration_total_value, weighted_rms, weighted_rms_signal
 from .conventions import G0
 
@@ -42,11 +43,15 @@ class PointVibration:
     Attributes
     ----------
     point : str
+    orders : numpy.ndarray
+        Order of each line: the harmonic n of the rotor speed (periodic input), or the
+        record's Fourier index k (transient input, line k at k / T_record).
     frequency_hz : numpy.ndarray
-        Frequencies of the lines, Hz (harmonics n Omega / 2 pi, or the record's bins).
+        Frequencies of the lines, Hz.
     acceleration : dict
         Complex acceleration per direction at those frequencies, m/s^2 (``F_n`` convention
-        of :mod:`symrotor.harmonics`: ``a(t) = sum Re(a_n exp(i n psi))``).
+        of :mod:`symrotor.harmonics`: ``a(t) = sum_n Re(a_n exp(i 2 pi f_n t))`` with the
+        phase of harmonic n referred to blade 1 over the tail at t = 0).
     weighted_rms : dict
         ISO 2631-1 weighted r.m.s. per direction, m/s^2.
     total_value : float
@@ -56,35 +61,46 @@ class PointVibration:
     """
 
     point: str
+    orders: np.ndarray
     frequency_hz: np.ndarray
     acceleration: dict
     weighted_rms: dict
     total_value: float
     comfort: tuple
 
-    def harmonics(self, direction: str, orders=None) -> list[dict]:
+    def harmonics(self, direction: str) -> list[dict]:
         """``[{"n", "frequency_hz", "amplitude_ms2", "amplitude_g", "phase_deg"}]`` of a direction."""
-        values = self.acceleration[direction]
-        orders = range(1, len(values) + 1) if orders is None else orders
         return [{"n": int(n), "frequency_hz": float(f), "amplitude_ms2": float(abs(a)),
                  "amplitude_g": float(abs(a) / G0), "phase_deg": math.degrees(math.atan2(a.imag, a.real))}
-                for n, f, a in zip(orders, self.frequency_hz, values)]
+                for n, f, a in zip(self.orders, self.frequency_hz, self.acceleration[direction])]
 
-    def to_json(self, orders=None) -> dict:
+    def to_json(self) -> dict:
         """JSON block of the point: harmonics per direction, weighted r.m.s., a_v, comfort."""
         return {"point": self.point,
-                "harmonics": {d: self.harmonics(d, orders) for d in DIRECTIONS},
+                "harmonics": {d: self.harmonics(d) for d in DIRECTIONS},
                 "weighted_rms_ms2": dict(self.weighted_rms), "total_value_ms2": self.total_value,
                 "comfort": list(self.comfort)}
 
 
-def _comfort(point: str, freq: np.ndarray, acc: dict, rms: dict) -> PointVibration:
+def _comfort(point: str, orders: np.ndarray, freq: np.ndarray, acc: dict, rms: dict) -> PointVibration:
     a_v = vibration_total_value(rms["x"], rms["y"], rms["z"])
-    return PointVibration(point, freq, acc, rms, a_v, comfort_labels(a_v))
+    return PointVibration(point, np.asarray(orders), freq, acc, rms, a_v, comfort_labels(a_v))
 
 
-def transfer_for(model, points: list[str], n_modes: int = 100, zeta: float = 0.02) -> CabinTransfer:
-    """The accelerance from the hub to the x, y, z translations of ``points``."""
+def transfer_for(model, points: list[str], zeta: float, n_modes: int = FRF_MODES) -> CabinTransfer:
+    """The accelerance from the hub to the x, y, z translations of ``points``.
+
+    Parameters
+    ----------
+    model : FuselageModel or path
+        The fuselage.
+    points : list of str
+        Named points (or nodes) of the fuselage.
+    zeta : float
+        Modal damping ratio of the elastic modes (0 is the paper's undamped eq. 3).
+    n_modes : int
+        Modes kept (with the residual flexibility of the rest).
+    """
     return CabinTransfer(model, [(p, d) for p in points for d in DIRECTIONS], n_modes, zeta)
 
 
@@ -113,7 +129,7 @@ def periodic_vibration(hub: dict, omega: float, transfer: CabinTransfer, points:
     for i, point in enumerate(points):
         per = {d: acc[:, 3 * i + j] for j, d in enumerate(DIRECTIONS)}
         rms = {d: weighted_rms(freq, per[d], WEIGHTING[d]) for d in DIRECTIONS}
-        out.append(_comfort(point, freq, per, rms))
+        out.append(_comfort(point, np.array(orders), freq, per, rms))
     return out
 
 
@@ -167,5 +183,5 @@ def transient_vibration(t: np.ndarray, hub_series: dict, transfer: CabinTransfer
         per = {d: acc[:, 3 * i + j] for j, d in enumerate(DIRECTIONS)}
         rms = {d: float(weighted_rms_signal(record[:, 3 * i + j], 1.0 / dt, WEIGHTING[d]))
                for j, d in enumerate(DIRECTIONS)}
-        out.append(_comfort(point, freq, per, rms))
+        out.append(_comfort(point, k, freq, per, rms))
     return out, freq, record.reshape(len(t), len(points), 3)

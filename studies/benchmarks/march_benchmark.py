@@ -1,12 +1,23 @@
-"""Benchmark: time march of the paper's 4-bladed rotor (default modes, mu = 0.15, trimmed,
-2 deg steps) from its periodic state: the CasADi virtual machine, compiled C code, and
-SciPy's solve_ivp (Radau) on the same equations at the same tip-deflection accuracy, all
-in one run. Reports simulated seconds per wall second, Newton iterations per step, the
-share of time outside the blade evaluations (Python), and peak memory.
+"""Benchmark: time march of the paper's 4-bladed rotor at mu = 0.15 from its trimmed state.
 
-Run: ``python studies/benchmarks/march_benchmark.py [--revs R]``. The first run compiles
-the Newton update and the Jacobians Radau uses (minutes, outside the timings). Timings on
-this machine scatter by about 25 %: each is the best of three.
+In one run, on the same equations (the paper's ordering, shipped), with the tip flap of
+blade 1 checked at every 2 deg sample against a converged reference (Newmark at 0.25 deg)
+and the 4/rev in-plane hub force against the time-spectral solution:
+
+* the default route of ``symrotor simulate``: Radau IIA in generated code (symrotor/radau.py);
+* Newmark at 2 deg, compiled, on the lean model;
+* Newmark at 2 deg on CasADi's virtual machine, lean model;
+* the march before issue 11: Newmark at 2 deg, compiled, on the exact-kinematics model;
+* SciPy's Radau (solve_ivp) on the same equations with their exact Jacobian, at the
+  loosest tolerance that matches the default route's tip accuracy.
+
+Each route is timed five times, the routes interleaved (this machine's timings scatter by
+25 % and more); the median and the spread are printed. Code generation and compilation
+happen before the clock starts (the first run of a cold cache compiles for a few minutes).
+Also printed: operations per blade of the residual and of one Newton update, lean against
+the reference forms.
+
+Run: ``python studies/benchmarks/march_benchmark.py [--revs R]``.
 """
 
 from __future__ import annotations
@@ -16,6 +27,7 @@ import math
 import resource
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -23,39 +35,44 @@ from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from common import CASES  # noqa: E402
+from symrotor.blade import BladeModel  # noqa: E402
 from symrotor.cases import load_case  # noqa: E402
+from symrotor.codegen import shared_subexpressions  # noqa: E402
+from symrotor.harmonics import complex_harmonics  # noqa: E402
 from symrotor.march import RotorMarch, march, periodic_start  # noqa: E402
-from symrotor.newmark import Scheme  # noqa: E402
+from symrotor.models import build_blade_model  # noqa: E402
+from symrotor.newmark import newton_update  # noqa: E402
+from symrotor.radau import RadauOptions  # noqa: E402
+from symrotor.response import solve_periodic  # noqa: E402
 from symrotor.trim import solve_trim  # noqa: E402
 
-
-class Timed:
-    """Wraps the mapped Jacobian to count the time spent inside it."""
-
-    def __init__(self, fun):
-        self.fun, self.seconds, self.calls = fun, 0.0, 0
-
-    def __call__(self, *args):
-        t0 = time.perf_counter()
-        out = self.fun(*args)
-        self.seconds += time.perf_counter() - t0
-        self.calls += 1
-        return out
+REPEATS = 5
 
 
-def run_newmark(case, start, lam, revs, dpsi, compiled, repeats=1):
-    """The march, best wall time of ``repeats`` (this machine's timings scatter by about 25 %)."""
-    runs = [march(case, revs, dpsi, start=start, inflow=lam, compiled=compiled) for _ in range(repeats)]
-    return min(runs, key=lambda r: r.wall_time)
+def with_ordering(case, ordering: str):
+    rotor = case.rotor
+    return replace(case, rotor=replace(rotor, discretisation=replace(rotor.discretisation, ordering=ordering)))
 
 
-def tip(res_q, case):
-    return case.rotor.discretisation.tip_deflection(res_q)["w_tip_over_R"]
+def operation_counts(disc) -> list[str]:
+    """Operations per blade (CasADi instructions, subexpressions shared) of the residual and the update."""
+    forms = (("lean (default)", build_blade_model(disc)), ("ordered reference", BladeModel(disc)),
+             ("exact kinematics", BladeModel(replace(disc, ordering="full"))))
+    lines = []
+    for label, model in forms:
+        res = shared_subexpressions(model.residual).n_instructions()
+        upd = shared_subexpressions(newton_update(model.residual)).n_instructions()
+        lines.append(f"  {label:18s}: residual {res:7d}, Newton update {upd:7d}")
+    return lines
 
 
-def radau(rm, start, revs, rtol):
-    """solve_ivp Radau on the same equations, first-order form, with their exact Jacobian."""
-    case, nb, n = rm.case, rm.nb, rm.n
+def tip(q: np.ndarray, disc) -> np.ndarray:
+    return disc.tip_deflection(q)["w_tip_over_R"]
+
+
+def scipy_radau(rm: RotorMarch, start, revs: float, rtol: float, samples: np.ndarray):
+    """solve_ivp Radau on the same equations in first-order form, with their exact Jacobian."""
+    nb, n = rm.nb, rm.n
 
     def split(y):
         return y[: nb * n].reshape(nb, n), y[nb * n:].reshape(nb, n)
@@ -67,7 +84,7 @@ def radau(rm, start, revs, rtol):
     def jac(tau, y):
         q, v = split(y)
         a = rm.initial_acceleration(q, v, tau)
-        r, dq, dv, m = rm.residual_fn()(q, v, a, tau)
+        _, dq, dv, m = rm.residual_fn()(q, v, a, tau)
         out = np.zeros((2 * nb * n, 2 * nb * n))
         out[: nb * n, nb * n:] = np.eye(nb * n)
         for b in range(nb):
@@ -77,10 +94,17 @@ def radau(rm, start, revs, rtol):
         return out
 
     y0 = np.concatenate([start[0].ravel(), start[1].ravel()])
-    t_end = revs * 2 * np.pi
     t0 = time.perf_counter()
-    sol = solve_ivp(rhs, (0, t_end), y0, method="Radau", rtol=rtol, atol=rtol * 1e-2, t_eval=[t_end], jac=jac)
-    return sol.y[: nb * n, -1].reshape(nb, n), time.perf_counter() - t0, sol.nfev, sol.njev
+    sol = solve_ivp(rhs, (0, revs * 2 * np.pi), y0, method="Radau", rtol=rtol, atol=rtol * 1e-2, t_eval=samples, jac=jac)
+    wall = time.perf_counter() - t0
+    q = sol.y[: nb * n].T.reshape(len(samples), nb, n)
+    return q, wall, sol.nfev, sol.njev
+
+
+def four_per_rev_error(res, per) -> float:
+    """Relative error of the last revolution's 4/rev H force against the time-spectral solution."""
+    ref = per.hub_harmonics()["H"][4]
+    return abs(complex_harmonics(res.hub["H"][-181:-1], 8)[4] - ref) / abs(ref)
 
 
 def main() -> None:
@@ -91,53 +115,58 @@ def main() -> None:
     trimmed = solve_trim(case, case.trim)
     case = case.replace_controls(trimmed.controls)
     start, lam = periodic_start(trimmed.response), trimmed.inflow
+    per = solve_periodic(replace(case, inflow_model="fixed", fixed_inflow=lam, harmonics=14))
+    disc = case.rotor.discretisation
     sim = revs * 2 * np.pi / case.rotor.omega
-    print(f"4-bladed rotor, mu = 0.15, {case.rotor.discretisation.n_dof} coordinates per blade, {revs:g} revolutions "
-          f"({sim:.3f} s simulated), 2 deg steps")
-    # Reference tip deflection: Newmark at 0.25 deg (second order: 64 times more accurate).
-    ref = tip(run_newmark(case, start, lam, revs, 0.25, True).q[-1], case)
-    rows = {}
-    for label, compiled in (("virtual machine", False), ("compiled", True)):
-        # Build (or load from the cache) the compiled code before the clock starts.
-        probe = RotorMarch(case, lam, compiled=compiled, announce=lambda s: print("  ..", s, flush=True))
-        probe.update, probe.residual_mass  # noqa: B018
-        del probe
-        res = run_newmark(case, start, lam, revs, 2.0, compiled, repeats=3)
-        err = float(np.max(np.abs(tip(res.q[-1], case) - ref)))
-        rows[label] = (res.wall_time, float(np.mean(res.newton_iterations)), err)
-        print(f"Newmark, {label:16s}: {res.wall_time:7.2f} s wall, {sim / res.wall_time:7.3f} x real time, "
-              f"{(len(res.t) - 1) / res.wall_time:7.1f} steps/s, {np.mean(res.newton_iterations):.2f} Newton "
-              f"iterations/step, tip error {err:.2e}")
-    # Python share: time outside the compiled blade evaluations, for the compiled march.
+    print(f"4-bladed rotor, mu = 0.15, trimmed, {disc.n_dof} coordinates per blade ({disc.ordering}), "
+          f"{revs:g} revolutions ({sim:.3f} s simulated), output every 2 deg")
+    print("operations per blade (CasADi instructions, subexpressions shared):")
+    print("\n".join(operation_counts(disc)))
+    ref = march(case, revs, 0.25, start=start, inflow=lam, compiled=True)
+    ref_tip = np.interp(np.arange(int(round(revs * 180)) + 1) * math.radians(2), ref.psi, tip(ref.q[:, 0], disc))
+    full = with_ordering(case, "full")
+    full_start = periodic_start(solve_periodic(replace(full, inflow_model="fixed", fixed_inflow=lam)))
+    routes = {
+        "Radau IIA 24 deg (default, compiled)": lambda: march(case, revs, 2.0, start=start, inflow=lam, method="radau",
+                                                              compiled=True),
+        "Newmark 2 deg, compiled, lean": lambda: march(case, revs, 2.0, start=start, inflow=lam, compiled=True),
+        "Newmark 2 deg, virtual machine, lean": lambda: march(case, revs, 2.0, start=start, inflow=lam, compiled=False),
+        "Newmark 2 deg, compiled, exact model (before)": lambda: march(full, revs, 2.0, start=full_start, inflow=lam,
+                                                                       compiled=True),
+    }
+    for run in routes.values():  # build or load the generated code before any clock starts
+        run()
+    walls = {k: [] for k in routes}
+    results = {}
+    for _ in range(REPEATS):
+        for label, run in routes.items():
+            results[label] = run()
+            walls[label].append(results[label].wall_time)
+    print(f"route{'':42s}  x real time: median (min-max)   tip error  H 4/rev error  iterations/step")
+    for label, res in results.items():
+        w = np.array(walls[label])
+        err = float(np.max(np.abs(tip(res.q[:, 0], disc) - ref_tip)))
+        print(f"{label:47s}  {sim / np.median(w):6.2f} ({sim / w.max():5.2f}-{sim / w.min():5.2f})"
+              f"      {err:9.2e}  {four_per_rev_error(res, per):13.2e}  {np.mean(res.newton_iterations):6.2f}")
+    radau_err = float(np.max(np.abs(tip(results["Radau IIA 24 deg (default, compiled)"].q[:, 0], disc) - ref_tip)))
     rm = RotorMarch(case, lam, compiled=True)
-    timed = Timed(rm.update)
-    rm.update = timed
-    q, v = start
-    a = rm.initial_acceleration(q, v, 0.0)
-    h = math.radians(2.0)
-    steps = int(round(revs * 180))
-    t0 = time.perf_counter()
-    for k in range(steps):
-        q, v, a, _ = rm.step(q, v, a, k * h, h, Scheme(), 1e-10, 20)
-    total = time.perf_counter() - t0
-    print(f"compiled march: {total / steps * 1e6:.0f} us per step, {timed.calls / steps:.2f} blade-update calls "
-          f"per step (4 blades each), {timed.seconds / timed.calls * 1e6:.0f} us per call; share outside the "
-          f"compiled code (Python, numpy): {1 - timed.seconds / total:.0%}")
-    err_n = rows["compiled"][2]
-    rm = RotorMarch(case, lam, compiled=True)
-    rm.jac, rm.residual_mass  # noqa: B018 - build (or load) the functions before the clock starts
-    for rtol in (1e-2, 3e-3, 1e-3, 1e-4, 1e-5, 1e-6):
-        q_end, wall, nfev, njev = min((radau(rm, start, revs, rtol) for _ in range(3)), key=lambda r: r[1])
-        err = float(np.max(np.abs(tip(q_end, case) - ref)))
-        print(f"solve_ivp Radau rtol {rtol:.0e}: {wall:7.2f} s wall, {nfev} right-hand sides, {njev} Jacobians, "
+    rm.jac, rm.residual_mass  # noqa: B018 - load the compiled Functions before the clock starts
+    samples = np.arange(int(round(revs * 180)) + 1) * math.radians(2)
+    for rtol in (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6):
+        runs = [scipy_radau(rm, start, revs, rtol, samples) for _ in range(3)]
+        q, wall, nfev, njev = min(runs, key=lambda r: r[1])
+        err = float(np.max(np.abs(tip(q[:, 0], disc) - ref_tip)))
+        print(f"SciPy Radau rtol {rtol:.0e}: {sim / wall:6.2f} x real time, {nfev} right-hand sides, {njev} Jacobians, "
               f"tip error {err:.2e}")
-        if err <= err_n:
-            ratio = wall / rows["compiled"][0]
-            print(f"at the same tip accuracy, Radau wall / Newmark (compiled) wall = {ratio:.2f} "
-                  f"(goal >= 10: {'met' if ratio >= 10 else 'NOT met'})")
+        if err <= radau_err:
+            ratio = np.median(walls["Radau IIA 24 deg (default, compiled)"]) / wall
+            print(f"at the same tip accuracy the default route takes {ratio:.3f} of SciPy Radau's wall time")
             break
-    best = sim / rows["compiled"][0]
-    print(f"goal >= 20 x real time: {'met' if best >= 20 else 'NOT met'} ({best:.2f} x)")
+    best = sim / np.median(walls["Radau IIA 24 deg (default, compiled)"])
+    newmark = sim / np.median(walls["Newmark 2 deg, compiled, lean"])
+    print(f"goal: default route >= 20 x real time with tip within 1e-5 R: {'met' if best >= 20 and radau_err < 1e-5 else 'NOT met'} "
+          f"({best:.1f} x, tip error {radau_err:.1e})")
+    print(f"goal: Newmark 2 deg >= 10 x real time: {'met' if newmark >= 10 else 'NOT met'} ({newmark:.1f} x)")
     print(f"peak memory: {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
 
 
