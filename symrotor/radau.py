@@ -300,44 +300,34 @@ class RadauIntegrator:
         per = opt.steps_per_call
         x = np.stack([np.concatenate([q0[m], v0[m], np.tile(a0[m], 4), [tau0, h, phases[m]], controls, air,
                                       params[:, m]]) for m in range(nb)], axis=1)
-        qs, vs, sq, sv, res, its = [q0], [v0], [], [], [], []
-        stopped, done = None, 0
-        while done < n_steps:
+        blocks, stopped, done = [], None, 0
+        last = [m * (per // opt.jacobian_every) + per // opt.jacobian_every - 1 for m in range(nb)]
+        while done < n_steps and stopped is None:
             xs, info = (np.asarray(o) for o in self.block(x))
-            last = [m * (per // opt.jacobian_every) + per // opt.jacobian_every - 1 for m in range(nb)]
-            info = info.reshape(info.shape[0], nb, per)  # rows, blade, step
             take = min(per, n_steps - done)
-            for k in range(take):
-                r, used = info[0, :, k], info[1, :, k]
-                stq = info[2:2 + 3 * n, :, k].reshape(n, 3, nb, order="F").transpose(2, 0, 1)
-                stv = info[2 + 3 * n:2 + 6 * n, :, k].reshape(n, 3, nb, order="F").transpose(2, 0, 1)
-                finite = np.isfinite(r) & np.all(np.isfinite(stq), axis=(1, 2))
-                bad = ~finite | (r > opt.tol)
-                if bad.any():
-                    m = int(np.argmax(bad))
-                    where = f"Radau step {done + k + 1} of {n_steps} (t = {(tau0 + (done + k + 1) * h) * time_scale:.4f} s)"
-                    stopped = (f"{where}: non-finite state of blade {m + 1}" if not finite[m] else
-                               f"{where} did not converge: stage residual {r[m]:.3e} of blade {m + 1} after "
-                               f"{opt.corrections} corrections (accepted: {opt.tol:g})")
-                    break
-                res.append(r)
-                its.append(used)
-                sq.append(stq)
-                sv.append(stv)
-                qs.append(stq[:, :, 2])
-                vs.append(stv[:, :, 2])
-            if stopped:
-                break
+            info = info.reshape(info.shape[0], nb, per)[:, :, :take]  # rows, blade, step
+            r, used = info[0].T, info[1].T  # (step, blade)
+            stq = info[2:2 + 3 * n].reshape(n, 3, nb, take, order="F").transpose(3, 2, 0, 1)
+            stv = info[2 + 3 * n:2 + 6 * n].reshape(n, 3, nb, take, order="F").transpose(3, 2, 0, 1)
+            finite = np.isfinite(r) & np.all(np.isfinite(stq), axis=(2, 3))
+            bad = ~finite | (r > opt.tol)
+            good = int(np.argmax(bad.any(axis=1))) if bad.any() else take
+            blocks.append((r[:good], used[:good], stq[:good], stv[:good]))
+            if good < take:
+                m = int(np.argmax(bad[good]))
+                step = done + good + 1
+                where = f"Radau step {step} of {n_steps} (t = {(tau0 + step * h) * time_scale:.4f} s)"
+                stopped = (f"{where}: non-finite state of blade {m + 1}" if not finite[good, m] else
+                           f"{where} did not converge: stage residual {r[good, m]:.3e} of blade {m + 1} after "
+                           f"{opt.corrections} corrections (accepted: {opt.tol:g})")
             done += take
             x = xs[:, last]
             if progress:
-                progress(done, n_steps)
-        nstep = len(res)
-        shape = (0, nb, n, 3)
-        return RadauRecord(tau=tau0 + h * np.arange(nstep + 1), q=np.array(qs), v=np.array(vs),
-                           stage_q=np.array(sq) if sq else np.zeros(shape), stage_v=np.array(sv) if sv else np.zeros(shape),
-                           residual=np.array(res) if res else np.zeros((0, nb)),
-                           corrections=np.array(its) if its else np.zeros((0, nb)), stopped=stopped)
+                progress(min(done, n_steps), n_steps)
+        res, its, sq, sv = (np.concatenate([b[i] for b in blocks]) for i in range(4))
+        return RadauRecord(tau=tau0 + h * np.arange(len(res) + 1), q=np.concatenate([q0[None], sq[:, :, :, 2]]),
+                           v=np.concatenate([v0[None], sv[:, :, :, 2]]), stage_q=sq, stage_v=sv, residual=res,
+                           corrections=its, stopped=stopped)
 
 
 def dense_output(record: RadauRecord, every: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
