@@ -16,6 +16,7 @@ import numpy as np
 from common import CASES, markdown_table
 from symrotor.models import build_blade_model
 from symrotor.cases import load_case
+from symrotor.codegen import compiling
 from symrotor.io import write_text
 from symrotor.response import solve_periodic
 
@@ -66,8 +67,10 @@ def main() -> None:
     ap.add_argument("--out", default="out")
     out = Path(ap.parse_args().out)
     case = load_case(CASE)
-    text = ("## Root loads (N, N m) by force summation and modal method, mu = 0.15\n\n" + methods_table(case)
-            + "\n\n## Full against second-order equations\n\n" + ordering_table(case) + "\n")
+    # Each discretisation here is solved once or twice: compiling it would cost more than it saves.
+    with compiling(False):
+        text = ("## Root loads (N, N m) by force summation and modal method, mu = 0.15\n\n" + methods_table(case)
+                + "\n\n## Full against second-order equations\n\n" + ordering_table(case) + "\n")
     write_text(out / "root_load_methods.md", text)
     print(text)
 
