@@ -313,27 +313,29 @@ def _radau_integrator(model, n_blades: int, options: RadauOptions, compiled: boo
 
 def _march_radau(rm: RotorMarch, q, v, revs: float, dpsi_deg: float, options: RadauOptions,
                  progress: bool) -> MarchResult:
-    """The Radau route: steps of ``options.step_deg``, output every ``dpsi_deg``."""
-    sub = max(1, int(round(options.step_deg / dpsi_deg)))
-    if abs(sub * dpsi_deg - options.step_deg) > 1e-9:
-        options = replace(options, step_deg=sub * dpsi_deg)
+    """The Radau route: steps of at most ``options.step_deg`` that end on the gust's onset and
+    end, output every ``dpsi_deg`` from the steps' Hermite interpolants."""
     n_out = int(round(revs * 360.0 / dpsi_deg))
+    h_out = math.radians(dpsi_deg)
     integrator = rm.radau(options)
     c = rm.case.controls
-    a = rm.initial_acceleration(q, v, 0.0)
+    air = rm.radau_air()
     bar = (lambda done, total: _bar(done, total)) if progress else None
     t0 = time.perf_counter()
-    record = integrator.integrate(q, v, a, 0.0, -(-n_out // sub), (c.theta0, c.theta1c, c.theta1s), rm.radau_air(),
-                                  rm.p, rm.phase, bar, time_scale=1.0 / rm.rotor.omega)
+    record = integrator.integrate_to(q, v, 0.0, n_out * h_out, (air[6], air[6] + air[8]), rm.initial_acceleration,
+                                     (c.theta0, c.theta1c, c.theta1s), air, rm.p, rm.phase, bar,
+                                     time_scale=1.0 / rm.rotor.omega)
     wall = time.perf_counter() - t0
     if progress:
         sys.stderr.write("\n")
-    _, qs, vs = dense_output(record, sub)
-    keep = min(n_out + 1, len(qs))
-    histories = {"q": list(qs[:keep]), "v": list(vs[:keep]), "a": list(np.zeros_like(qs[:keep])),
-                 "inflow": [rm.lam] * keep, "iterations": list(np.repeat(record.corrections.max(axis=1), sub)[:keep - 1])
-                 if len(record.corrections) else []}
-    return _result(rm, histories, math.radians(dpsi_deg), wall, record.stopped, equilibrium=True)
+    keep = int(np.floor(record.tau[-1] / h_out + 1e-9)) + 1
+    psi_out = np.arange(keep) * h_out
+    flights = np.array([rm.flight(tau / rm.rotor.omega, rm.lam) for tau in record.tau]).T
+    qs, vs = dense_output(record, _equilibrium_accelerations(rm, record.q, record.v, record.tau, flights), psi_out)
+    step_of = np.clip(np.searchsorted(record.tau, psi_out[1:] - 1e-12) - 1, 0, None)
+    histories = {"q": list(qs), "v": list(vs), "a": list(np.zeros_like(qs)), "inflow": [rm.lam] * keep,
+                 "iterations": list(record.corrections.max(axis=1)[step_of]) if len(record.corrections) else []}
+    return _result(rm, histories, h_out, wall, record.stopped, equilibrium=True)
 
 
 def _integrate(rm: RotorMarch, q, v, h: float, steps: int, scheme: Scheme, lin, tol: float, max_iter: int,

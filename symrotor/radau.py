@@ -8,15 +8,17 @@ unknowns of a step are the stage accelerations ``A_i`` at ``tau_n + c_i h``, wit
 
 and the step ends on the last stage (``c_3 = 1``). The stage equations are solved by
 simplified Newton: the Newton matrix ``M delta_ij + h a_ij C + h^2 (a^2)_ij K`` is built
-from the exact Jacobians at the start of the step and factorised once per step; the
-starting guess extrapolates the previous step's collocation polynomial. A step converges
-when every stage residual is below the tolerance; it fails (and the march stops, keeping
-what it computed) if that takes more than ``max_iter`` corrections.
+from the exact Jacobians at the predicted middle stage and shared by ``jacobian_every``
+steps; the starting guess extrapolates the previous step's collocation polynomial. Each
+step makes up to ``corrections`` corrections, stopping as soon as every stage residual is
+below the tolerance (a branch in the generated code); a step still above it after them
+stops the march, which keeps what it computed and names the step.
 
 Why this and not a 2 deg Newmark step: the periodic and gust responses are smooth, and
-Radau's fifth order gives the tip flap to about 1e-6 R with 24 deg steps, i.e. 15 steps and
-about 135 residual evaluations per revolution against 180 Newton updates (each about five
-residuals) for Newmark at 2 deg (docs/theory.md, section 13). Uniform output samples come
+Radau's fifth order gives the tip flap to about 1e-6 R with 24 deg steps: 15 steps per
+revolution, each about 2.5 corrections of three stage residuals and half a Newton matrix,
+about a sixth of the arithmetic of 180 Newton updates of Newmark at 2 deg (docs/theory.md,
+section 13). Uniform output samples come
 from the collocation polynomial (cubic, continuous extension of the method), so spectra
 still get their 2 deg samples.
 
@@ -97,7 +99,8 @@ def stage_residual_function(residual: ca.Function) -> ca.Function:
 def newton_matrix_function(jacobians: ca.Function) -> ca.Function:
     """``radau_newton_matrix(q, v, a, tau, h, phase, controls, air, p) -> B`` (3n x 3n).
 
-    ``B_ij = dR/dq'' delta_ij + h a_ij dR/dq' + h^2 (a^2)_ij dR/dq`` at the step's start.
+    ``B_ij = dR/dq'' delta_ij + h a_ij dR/dq' + h^2 (a^2)_ij dR/dq`` with the Jacobians at the
+    given state and time.
     """
     n = jacobians.size1_in(0)
     q, v, a = ca.SX.sym("q", n), ca.SX.sym("v", n), ca.SX.sym("a", n)
@@ -154,15 +157,15 @@ def _one_step(stage: ca.Function, x: ca.MX, inverse: ca.MX, options: "RadauOptio
 
 
 def step_function(stage: ca.Function, newton: ca.Function, options: "RadauOptions") -> ca.Function:
-    """``every`` Radau steps of one blade as an MX Function of a flat state (for ``mapaccum``).
+    """``jacobian_every`` Radau steps of one blade as an MX Function of a flat state (for ``mapaccum``).
 
     State ``X = [q, v, vec([a_n, A_1, A_2, A_3]), tau, h, phase, controls, air, p]``: the
     constants ride along so that a block of steps is one ``mapaccum``. The Newton matrix is
-    built and factorised at the first step's start and used for all ``every`` steps; each
-    step makes exactly ``corrections`` simplified-Newton corrections (a conditional that
-    skipped converged ones would cost CasADi more than the corrections it saves) and
-    reports the stage residual's infinity norm after them, with its stage positions and
-    velocities (for the dense output): ``info`` has one column per step.
+    built at the predicted middle stage of the first step, factorised, and used for all
+    ``jacobian_every`` steps; each step makes up to ``corrections`` corrections
+    (:func:`_one_step`) and reports the stage residual's infinity norm after them, the
+    corrections it made, and its stage positions and velocities: ``info`` has one column
+    per step.
     """
     n, n_p = stage.size1_in(0), stage.size1_in(8)
     x0 = ca.MX.sym("X", 6 * n + 6 + N_AIR + n_p)
@@ -197,16 +200,21 @@ class RadauOptions:
         Steps that share one Newton matrix.
     tol : float
         Largest stage residual (infinity norm, nondimensional) accepted after the
-        corrections; a step above it stops the march.
+        corrections; a step above it stops the march. 1e-8 rather than a looser
+        value because the residual a step leaves is step-to-step broadband noise in
+        the hub loads, and the lightly damped airframe modes amplify it: at 1e-6
+        the weak lines of the gust cabin spectra (Fig. 14) came out up to 1.8 times
+        too large, at 1e-8 they agree with a 0.5 deg Newmark reference to 0.002
+        decades (docs/theory.md section 13).
     steps_per_call : int
         Steps of every blade in one call of the generated code (a multiple of
         ``jacobian_every``).
     """
 
     step_deg: float = 24.0
-    corrections: int = 5
+    corrections: int = 8
     jacobian_every: int = 2
-    tol: float = 1e-6
+    tol: float = 1e-8
     steps_per_call: int = 30
 
     def __post_init__(self) -> None:
@@ -225,7 +233,7 @@ class RadauRecord:
     q, v : numpy.ndarray
         (n_steps + 1, n_blades, n) coordinates and rates per tau.
     stage_q, stage_v : numpy.ndarray
-        (n_steps, n_blades, n, 3) stage values of each step (for the dense output).
+        (n_steps, n_blades, n, 3) stage values of each step (the last is the step's end).
     residual : numpy.ndarray
         (n_steps, n_blades) stage residual after the corrections.
     corrections : numpy.ndarray
@@ -275,7 +283,7 @@ class RadauIntegrator:
 
     def integrate(self, q0: np.ndarray, v0: np.ndarray, a0: np.ndarray, tau0: float, n_steps: int,
                   controls, air: np.ndarray, params: np.ndarray, phases: np.ndarray,
-                  progress=None, time_scale: float = 1.0) -> RadauRecord:
+                  progress=None, time_scale: float = 1.0, h: float | None = None) -> RadauRecord:
         """March every blade ``n_steps`` steps from ``tau0``.
 
         Parameters
@@ -294,9 +302,11 @@ class RadauIntegrator:
             ``progress(done, total)`` after every call.
         time_scale : float
             Seconds per unit tau, for the message of a step that fails.
+        h : float, optional
+            Step in tau; default ``options.step_deg``.
         """
         opt, nb, n = self.options, self.nb, self.n
-        h = math.radians(opt.step_deg)
+        h = math.radians(opt.step_deg) if h is None else h
         per = opt.steps_per_call
         x = np.stack([np.concatenate([q0[m], v0[m], np.tile(a0[m], 4), [tau0, h, phases[m]], controls, air,
                                       params[:, m]]) for m in range(nb)], axis=1)
@@ -330,21 +340,89 @@ class RadauIntegrator:
                            corrections=its, stopped=stopped)
 
 
-def dense_output(record: RadauRecord, every: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Coordinates and rates at ``every`` equal sub-intervals of each step.
+    def integrate_to(self, q0: np.ndarray, v0: np.ndarray, tau0: float, tau_end: float, breakpoints,
+                     acceleration, controls, air: np.ndarray, params: np.ndarray, phases: np.ndarray,
+                     progress=None, time_scale: float = 1.0) -> RadauRecord:
+        """March every blade from ``tau0`` to ``tau_end`` with step points on ``breakpoints``.
 
-    The Radau collocation polynomial of a step is the cubic through its start and its three
-    stages (the method's continuous extension). Returns ``tau, q, v`` with the step points
-    included, shapes (m,), (m, n_blades, n), (m, n_blades, n).
+        Between consecutive breakpoints (times where the forcing is not smooth: a gust's
+        onset and end) the steps are equal and at most ``options.step_deg``. A step across
+        a kink of the forcing would lose the method's order there (local error O(h^2) for
+        a jump in the forcing's slope), a one-off error that excites every frequency; on
+        the breakpoints the steps keep their order.
+
+        Parameters
+        ----------
+        q0, v0 : numpy.ndarray
+            (n_blades, n) start state.
+        tau0, tau_end : float
+            Start and end, nondimensional time.
+        breakpoints : iterable of float
+            Times where a step must end; those outside ``(tau0, tau_end)`` are ignored.
+        acceleration : callable
+            ``acceleration(q, v, tau) -> a`` (n_blades, n), the accelerations in equilibrium.
+        controls, air, params, phases, progress, time_scale
+            As for :meth:`integrate`.
+        """
+        h_max = math.radians(self.options.step_deg)
+        edges = [tau0, *sorted(b for b in breakpoints if tau0 + 1e-9 < b < tau_end - 1e-9), tau_end]
+        counts = [max(1, math.ceil((b - a) / h_max - 1e-9)) for a, b in zip(edges[:-1], edges[1:])]
+        total, done, records = sum(counts), 0, []
+        q, v = q0, v0
+        for (a, b), count in zip(zip(edges[:-1], edges[1:]), counts):
+            bar = (lambda k, _, base=done: progress(base + k, total)) if progress else None
+            rec = self.integrate(q, v, acceleration(q, v, a), a, count, controls, air, params, phases, bar,
+                                 time_scale, h=(b - a) / count)
+            records.append(rec)
+            done += count
+            if rec.stopped is not None:
+                break
+            q, v = rec.q[-1], rec.v[-1]
+        return join_records(records)
+
+
+def join_records(records: list[RadauRecord]) -> RadauRecord:
+    """One record of consecutive integrations (each starts where the last ended)."""
+    first = records[0]
+    return RadauRecord(tau=np.concatenate([first.tau[:1]] + [r.tau[1:] for r in records]),
+                       q=np.concatenate([first.q[:1]] + [r.q[1:] for r in records]),
+                       v=np.concatenate([first.v[:1]] + [r.v[1:] for r in records]),
+                       stage_q=np.concatenate([r.stage_q for r in records]),
+                       stage_v=np.concatenate([r.stage_v for r in records]),
+                       residual=np.concatenate([r.residual for r in records]),
+                       corrections=np.concatenate([r.corrections for r in records]),
+                       stopped=records[-1].stopped)
+
+
+def hermite_weights(s: float) -> np.ndarray:
+    """Quintic Hermite basis at ``s`` in [0, 1] and its derivative, weights of
+    ``(q0, h v0, h^2 a0, q1, h v1, h^2 a1)``: rows value, derivative (per unit ``s``)."""
+    value = [1 - 10 * s**3 + 15 * s**4 - 6 * s**5, s - 6 * s**3 + 8 * s**4 - 3 * s**5,
+             0.5 * (s**2 - 3 * s**3 + 3 * s**4 - s**5), 10 * s**3 - 15 * s**4 + 6 * s**5,
+             -4 * s**3 + 7 * s**4 - 3 * s**5, 0.5 * (s**3 - 2 * s**4 + s**5)]
+    slope = [-30 * s**2 + 60 * s**3 - 30 * s**4, 1 - 18 * s**2 + 32 * s**3 - 15 * s**4,
+             0.5 * (2 * s - 9 * s**2 + 12 * s**3 - 5 * s**4), 30 * s**2 - 60 * s**3 + 30 * s**4,
+             -12 * s**2 + 28 * s**3 - 15 * s**4, 0.5 * (3 * s**2 - 8 * s**3 + 5 * s**4)]
+    return np.array([value, slope])
+
+
+def dense_output(record: RadauRecord, a: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Coordinates and rates at the times ``tau`` (within the record's span).
+
+    In each step the output is the quintic Hermite interpolant of the coordinates, rates
+    and accelerations ``a`` (n_steps + 1, n_blades, n) at the step's two ends. The step
+    points carry the method's fifth order, its stages only the third (Radau IIA's stage
+    order), so this is more accurate than the collocation cubic through the stages.
+    Returns ``q, v``, shapes (m, n_blades, n).
     """
-    h = record.tau[1] - record.tau[0] if len(record.tau) > 1 else 0.0
-    nodes = np.r_[0.0, NODES]
-    weights = np.array([lagrange_weights(nodes, j / every) for j in range(every)])  # (every, 4)
-    nstep = len(record.tau) - 1
-    tau = (record.tau[:-1, None] + h * np.arange(every)[None, :] / every).ravel()
-    out = []
-    for start, stages in ((record.q, record.stage_q), (record.v, record.stage_v)):
-        pts = np.concatenate([start[:-1, :, :, None], stages], axis=3)  # (nstep, nb, n, 4)
-        out.append(np.einsum("jk,sbnk->sjbn", weights, pts).reshape(nstep * every, *start.shape[1:]))
-    tau = np.r_[tau, record.tau[-1]]
-    return tau, np.concatenate([out[0], record.q[-1:]]), np.concatenate([out[1], record.v[-1:]])
+    steps = record.tau
+    if len(steps) < 2:  # stopped in its first step: only the start is known
+        return np.repeat(record.q[:1], len(tau), axis=0), np.repeat(record.v[:1], len(tau), axis=0)
+    k = np.clip(np.searchsorted(steps, tau, side="right") - 1, 0, len(steps) - 2)
+    h = steps[k + 1] - steps[k]
+    w = np.array([hermite_weights(s) for s in (tau - steps[k]) / h])  # (m, 2, 6)
+    hh = h[:, None, None]
+    ends = (record.q[k], hh * record.v[k], hh**2 * a[k], record.q[k + 1], hh * record.v[k + 1], hh**2 * a[k + 1])
+    q = sum(w[:, 0, j, None, None] * e for j, e in enumerate(ends))
+    v = sum(w[:, 1, j, None, None] * e for j, e in enumerate(ends)) / hh
+    return q, v

@@ -5,22 +5,24 @@ import math
 import casadi as ca
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 from symrotor.harmonics import complex_harmonics
 from symrotor.march import march, periodic_start
-from symrotor.radau import COEF, NODES, RadauIntegrator, RadauOptions, dense_output
+from symrotor.radau import COEF, NODES, RadauIntegrator, RadauOptions, dense_output, hermite_weights
 from symrotor.response import solve_periodic
 
 from conftest import SMALL_MODEL, make_case, rotor_raw
 
 
 class _Oscillator:
-    """x'' + w^2 x + c x^3 = 0 in the blade Functions' signature (the other inputs unused)."""
+    """x'' + w^2 x + c x^3 = f in the blade Functions' signature; the forcing ``f`` is the
+    vertical air velocity and its rate when ``forced`` (the other inputs unused)."""
 
-    def __init__(self, w=2.0, cubic=0.0):
+    def __init__(self, w=2.0, cubic=0.0, forced=False):
         q, qd, qdd = (ca.SX.sym(k, 1) for k in ("q", "qd", "qdd"))
         rest = [ca.SX.sym("pitch", 3), ca.SX.sym("psi"), ca.SX.sym("flight", 6), ca.SX.sym("p", 15)]
-        r = qdd + w**2 * q + cubic * q**3
+        r = qdd + w**2 * q + cubic * q**3 - (rest[2][2] + rest[2][5] if forced else 0)
         ins, names = [q, qd, qdd, *rest], ["q", "qd", "qdd", "pitch", "psi", "flight", "p"]
         self.residual = ca.Function("blade_residual", ins, [r], names, ["R"])
         self.jacobians = ca.Function("blade_residual_jac", ins, [r, ca.jacobian(r, q), ca.jacobian(r, qd),
@@ -49,7 +51,8 @@ def test_coefficients_are_radau_iia():
     assert COEF.sum(axis=1) == pytest.approx(NODES, abs=1e-15)
     for k in range(5):
         assert COEF[2] @ NODES**k == pytest.approx(1 / (k + 1), abs=1e-15)
-        assert COEF @ NODES**k == pytest.approx(NODES ** (k + 1) / (k + 1), abs=1e-15) if k < 3 else True
+    for k in range(3):  # stage order 3: each row integrates polynomials of degree 2 exactly
+        assert COEF @ NODES**k == pytest.approx(NODES ** (k + 1) / (k + 1), abs=1e-15)
 
 
 def test_one_step_is_the_radau_stability_function():
@@ -77,20 +80,67 @@ def test_fifth_order_on_a_duffing_oscillator():
     assert math.log2(errors[0] / errors[1]) == pytest.approx(5.0, abs=0.3)
 
 
-def test_dense_output_is_the_collocation_cubic():
-    # Between step points the output is the cubic through the step's start and its stages; the
-    # stages are of order 3 (Radau IIA's stage order), so the output error is O(h^4): halving
-    # the step divides it by 16, while the step points keep their fifth order.
+def test_hermite_weights_reproduce_quintics():
+    # The quintic Hermite interpolant of (p, p', p'') at 0 and h is p itself for every
+    # polynomial of degree 5, and its derivative is p'.
+    rng = np.random.default_rng(3)
+    c = rng.normal(size=6)
+    p = np.polynomial.Polynomial(c)
+    d1, d2 = p.deriv(1), p.deriv(2)
+    h = 0.7
+    ends = np.array([p(0), h * d1(0), h * h * d2(0), p(h), h * d1(h), h * h * d2(h)])
+    for s in np.linspace(0, 1, 7):
+        w = hermite_weights(s)
+        assert w[0] @ ends == pytest.approx(p(s * h), abs=1e-13)
+        assert w[1] @ ends / h == pytest.approx(d1(s * h), abs=1e-12)
+
+
+def test_dense_output_keeps_the_fifth_order():
+    # Between step points the output interpolates the step points' coordinates, rates and
+    # accelerations (quintic Hermite, error O(h^6)); the step points carry the method's fifth
+    # order, so halving the step divides the output error by 2^5, where the collocation cubic
+    # through the stages (stage order 3) would give only 2^4.
     w = 2.0
     errors = []
-    for step_deg, sub in ((5.0, 8), (2.5, 16)):
+    for step_deg, sub in ((10.0, 8), (5.0, 16)):
         steps = int(round(360 / step_deg))
         rec = _integrate(_Oscillator(w), step_deg, steps)
-        tau, q, _ = dense_output(rec, sub)
-        assert len(tau) == steps * sub + 1 and tau[-1] == pytest.approx(rec.tau[-1])
-        assert q[-1, 0, 0] == rec.q[-1, 0, 0]  # the step points themselves
+        tau = np.linspace(0, rec.tau[-1], steps * sub + 1)
+        q, v = dense_output(rec, -(w**2) * rec.q, tau)
+        assert np.max(np.abs(q[::sub] - rec.q)) < 1e-14  # the step points themselves
         errors.append(np.max(np.abs(q[:, 0, 0] - np.cos(w * tau))))
-    assert math.log2(errors[0] / errors[1]) == pytest.approx(4.0, abs=0.3)
+        assert np.max(np.abs(v[:, 0, 0] + w * np.sin(w * tau))) < 10 * w * errors[-1]
+    assert math.log2(errors[0] / errors[1]) == pytest.approx(5.0, abs=0.3)
+
+
+def test_steps_end_on_the_gust_edges():
+    # A 1 - cos gust's rate has a kink at its onset and end. Steps that end there keep the
+    # fifth order through the gust (against SciPy's DOP853 at 1e-13, integrated piecewise);
+    # steps across the kinks fall to about second order, a one-off error of every frequency.
+    w, onset, length = 2.0, 1.234, 2.5
+    k, end = 2 * math.pi / length, 2 * math.pi
+    air = np.r_[0, 0, 0, 0, 0, 1.0, onset, k, length]
+
+    def force(t):
+        inside = (t >= onset) & (t <= onset + length)
+        return np.where(inside, 1 - np.cos(k * (t - onset)) + k * np.sin(k * (t - onset)), 0.0)
+
+    y = [1.0, 0.0]
+    for a, b in ((0, onset), (onset, onset + length), (onset + length, end)):
+        y = solve_ivp(lambda t, z: [z[1], force(t) - w**2 * z[0]], (a, b), y, method="DOP853", rtol=1e-13,
+                      atol=1e-13).y[:, -1]
+    errors = {}
+    for step_deg in (10.0, 5.0):
+        opts = RadauOptions(step_deg=step_deg, corrections=20, jacobian_every=1, tol=1e-12, steps_per_call=1)
+        integ = RadauIntegrator(_Oscillator(w, forced=True), 1, opts, compiled=False)
+        for edges in ((onset, onset + length), ()):
+            rec = integ.integrate_to(np.array([[1.0]]), np.array([[0.0]]), 0.0, end, edges,
+                                     lambda q, v, t: force(t) - w**2 * q, (0, 0, 0), air, np.zeros((15, 1)),
+                                     np.zeros(1))
+            assert rec.tau[-1] == pytest.approx(end, abs=1e-12)
+            errors[step_deg, bool(edges)] = abs(rec.q[-1, 0, 0] - y[0])
+    assert math.log2(errors[10.0, True] / errors[5.0, True]) > 4.3
+    assert errors[10.0, True] < 0.05 * errors[10.0, False]
 
 
 def test_periodic_start_stays_on_the_periodic_orbit():
