@@ -16,11 +16,12 @@ stops the march, which keeps what it computed and names the step.
 
 Why this and not a 2 deg Newmark step: the periodic and gust responses are smooth, and
 Radau's fifth order gives the tip flap to about 1e-6 R with 24 deg steps: 15 steps per
-revolution, each about 2.5 corrections of three stage residuals and half a Newton matrix,
-about a sixth of the arithmetic of 180 Newton updates of Newmark at 2 deg (docs/theory.md,
-section 13). Uniform output samples come
-from the collocation polynomial (cubic, continuous extension of the method), so spectra
-still get their 2 deg samples.
+revolution, each about 3.5 corrections of three stage residuals and half a Newton matrix,
+a fraction of the arithmetic of 180 Newton updates of Newmark at 2 deg (docs/theory.md,
+section 13). Steps end on the gust's onset and end, where the forcing's second derivative
+jumps (:meth:`RadauIntegrator.integrate_to`). Uniform output samples come from a quintic
+Hermite interpolation of ``q, q', q''`` between step points (:func:`dense_output`), fifth
+order like the steps, so spectra still get their 2 deg samples.
 
 The whole step loop runs as one generated Function per block of steps (``mapaccum``),
 mapped over the blades and compiled once per discretisation, so there is no Python in the

@@ -216,11 +216,15 @@ class TrimProblem:
         g = ca.vertcat(colloc(xs, mus), small(xs, mus))
         obj = ca.Function("trim_objective", [x, mu], [self._objective(totals, ctrl)])(xs, mus)
         self.outputs = self._output_function(totals, x, mu)
-        self.n_g, self.n_x = g.shape[0], x.shape[0]
-        self.n_q = self.unknowns.per_blade
+        self.n_x = x.shape[0]
         self._opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": IPOPT_TOL, "show_eval_warnings": False,
                       "ipopt.constr_viol_tol": IPOPT_TOL, "ipopt.max_iter": self.max_iter,
-                      "ipopt.hessian_approximation": "limited-memory", "ipopt.sb": "yes"}
+                      "ipopt.hessian_approximation": "limited-memory", "ipopt.sb": "yes",
+                      # The constraint Jacobian is dense in the unknowns, so CasADi's AD takes
+                      # one forward direction per unknown; in its default batches of 64 the
+                      # collocation Jacobian (custom, evaluated whole) was built once per batch:
+                      # one batch makes the NLP Jacobian four times cheaper (41 -> 9 ms).
+                      "oracle_options": {"max_num_dir": max(64, x.shape[0])}}
         self.solver = ca.nlpsol("trim", "ipopt", {"x": xs, "p": mus, "f": obj * OBJECTIVE_FACTOR, "g": g}, self._opts)
 
     def _collocation(self, model, x, qs: list, mu, ctrl, lam) -> tuple[ca.Function, list]:

@@ -246,14 +246,15 @@ START = 99.0  # s on the gust clock: the paper's gust comes 100 s after the sudd
 
 
 @lru_cache(maxsize=None)
-def gust_march(direction):
+def gust_march(direction, method="implicit"):
     """The trimmed 4-bladed rotor at mu = 0.15 marched from its periodic state at 99 s
-    through the gust and 2 s beyond, 2 deg steps (as the studies do)."""
+    through the gust and 2 s beyond, output every 2 deg (Newmark at 2 deg steps, or the
+    default Radau route of the studies)."""
     trim = trimmed("rotor4_mu015")
     case = load_case(CASES / f"rotor4_gust_{direction}_mu015.toml").replace_controls(trim.controls)
     duration = case.gust.onset - START + case.gust.duration(case.flight_speed) + 2.0
     res = march(case, duration * case.rotor.omega / (2 * np.pi), 2.0, start=periodic_start(trim.response),
-                inflow=trim.inflow, gust_time_offset=START)
+                inflow=trim.inflow, gust_time_offset=START, method=method)
     assert res.stopped is None
     return case, res
 
@@ -294,6 +295,28 @@ def test_fig11_gust_raises_the_tip_flap_quasi_statically():
     rise = steady.mean() - orbit.mean()
     assert rise > 0  # an up-gust raises the coning
     assert _at_gust_peak(case, res, tip) - orbit.mean() == pytest.approx(rise, rel=0.01)
+
+
+def test_fig11_to_15_radau_route_reproduces_the_newmark_march():
+    # The studies march on the Radau route (24 deg steps, fifth order); Newmark at 2 deg is
+    # the independent scheme. Newmark's own error dominates the difference: its period
+    # error (w h)^2 / 12 = 2e-3 at 4/rev shifts the tip's phase by up to 2e-3 rad per
+    # cycle of the ~0.012 R swing, ~1e-5 R or 1e-3 of it; the gust's slow rise is exact in both.
+    for direction in ("vertical", "horizontal"):
+        case, newmark = gust_march(direction)
+        _, radau = gust_march(direction, "radau")
+        assert radau.stopped is None and len(radau.t) == len(newmark.t)
+        flap = slice(0, case.rotor.discretisation.flap_modes)
+        tip_n, tip_r = (r.q[:, 0, flap].sum(axis=1) for r in (newmark, radau))
+        assert np.max(np.abs(tip_r - tip_n)) < 2e-3 * np.ptp(tip_n)
+        # The spectra to plotting accuracy: every line above 1 % of the largest within
+        # 5 % (0.02 decades), the 4/rev line within 1 %.
+        freq, acc_n = _spectrum(case, newmark)
+        _, acc_r = _spectrum(case, radau)
+        big = acc_n > 0.01 * acc_n.max()
+        assert np.max(np.abs(np.log(acc_r[big] / acc_n[big]))) < 0.05
+        four = np.argmin(np.abs(freq - 4 * OMEGA / (2 * np.pi)))
+        assert acc_r[four] == pytest.approx(acc_n[four], rel=0.01)
 
 
 def _spectrum(case, res):

@@ -74,7 +74,9 @@ def main() -> None:
           f"{rev / (180 * BLADES * cost['Newmark one-call update']):.1f} x)")
     opt = RadauOptions()
     steps = 360 / opt.step_deg
-    for corrections in (1, 2, 2.5):
+    # The shipped tolerance (1e-8) takes about 3.5 corrections per step on the trimmed orbit
+    # (march_benchmark.py prints the mean); 1e-6 took 2.5.
+    for corrections in (1, 2, 2.5, 3.5):
         radau = steps * BLADES * ((1 + corrections) * cost["Radau stage residual (3 residuals)"]
                                   + cost["Radau Newton matrix"] / opt.jacobian_every)
         print(f"Radau {opt.step_deg:g} deg, {corrections:g} corrections per step, Newton matrix every "
