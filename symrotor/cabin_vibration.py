@@ -34,7 +34,7 @@ from .io import Progress
 from .models import build_blade_model
 from .response import PERIODIC_FUNCTIONS, RotorResponse, solve_periodic
 from .simio import MarchRecord, read_march, write_csv
-from .trim import TRIM_FUNCTIONS, solve_trim
+from .trim import solve_trim
 from .vibration import DIRECTIONS, PointVibration, periodic_vibration, transfer_for, transient_vibration
 
 #: The cabin points of the paper's Tables 5-6.
@@ -119,7 +119,7 @@ def airframe(fuselage: str | Path | None, case: Case | None, points=DEFAULT_POIN
     return Airframe(str(path), points, zeta, source, transfer_for(model, list(points), zeta=zeta))
 
 
-def compiled_route(case: Case, trim: bool, compiled: bool | None) -> tuple[bool, str | None]:
+def compiled_route(case: Case, compiled: bool | None) -> tuple[bool, str | None]:
     """Whether the rotor solves run compiled code, and a note when they do not though they could.
 
     ``compiled`` True or False decides; None (the vibration command's default) runs
@@ -131,8 +131,8 @@ def compiled_route(case: Case, trim: bool, compiled: bool | None) -> tuple[bool,
         return compiled, None
     if not compile_default():
         return False, None
-    names = PERIODIC_FUNCTIONS + (TRIM_FUNCTIONS if trim else ())
-    if build_blade_model(case.rotor.discretisation).fast_is_cached(names):
+    # One compiled set serves the periodic solver and the trim.
+    if build_blade_model(case.rotor.discretisation).fast_is_cached(PERIODIC_FUNCTIONS):
         return True, None
     return False, ("ran on CasADi's virtual machine: no compiled code is cached for this blade model; "
                    "--compiled builds it once (a minute or more) and later runs load it")
@@ -178,7 +178,7 @@ def case_vibration(case: Case, frame: Airframe, trim: bool = False, compiled: bo
     progress = progress or Progress(False)
     if trim and case.trim is None:
         raise InputError(case.source, "trim", "missing table: the case has no trim targets for --trim")
-    use, note = compiled_route(case, trim, compiled)
+    use, note = compiled_route(case, compiled)
     with compiling(use):
         if trim:
             response = solve_trim(case, case.trim, progress).response

@@ -40,15 +40,12 @@ from .harmonics import collocation_points, differentiation_matrix
 from .hubloads import mean_hub_loads, root_components
 from .inflow import inflow_equation
 from .io import Progress
-from .response import RotorResponse, collocation_jacobian, solve_periodic
+from .response import PERIODIC_FUNCTIONS, RotorResponse, collocation_jacobian, solve_periodic
 from .targets import ATTITUDES, CONTROL_NAMES, OBJECTIVES, THRUST_KINDS, TrimSpec
 
 __all__ = ["ATTITUDES", "CONTROL_NAMES", "OBJECTIVES", "THRUST_KINDS", "TrimProblem", "TrimResult", "TrimSpec",
            "TrimUnknowns", "solve_trim"]
 
-#: The blade Functions of the trim's NLP (compiled together by :meth:`BladeFunctions.fast`);
-#: the periodic re-solve at the trimmed controls adds those of the periodic solver.
-TRIM_FUNCTIONS = ("sensitivities", "root_loads")
 #: Scales that make the constraints of order one (IPOPT's tolerances are absolute): a force
 #: target is divided by the thrust of this C_T (and at least by 1 N), ...
 FORCE_SCALE_CT = 0.005
@@ -219,11 +216,15 @@ class TrimProblem:
         g = ca.vertcat(colloc(xs, mus), small(xs, mus))
         obj = ca.Function("trim_objective", [x, mu], [self._objective(totals, ctrl)])(xs, mus)
         self.outputs = self._output_function(totals, x, mu)
-        self.n_g, self.n_x = g.shape[0], x.shape[0]
-        self.n_q = self.unknowns.per_blade
+        self.n_x = x.shape[0]
         self._opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": IPOPT_TOL, "show_eval_warnings": False,
                       "ipopt.constr_viol_tol": IPOPT_TOL, "ipopt.max_iter": self.max_iter,
-                      "ipopt.hessian_approximation": "limited-memory", "ipopt.sb": "yes"}
+                      "ipopt.hessian_approximation": "limited-memory", "ipopt.sb": "yes",
+                      # The constraint Jacobian is dense in the unknowns, so CasADi's AD takes
+                      # one forward direction per unknown; in its default batches of 64 the
+                      # collocation Jacobian (custom, evaluated whole) was built once per batch:
+                      # one batch makes the NLP Jacobian four times cheaper (41 -> 9 ms).
+                      "oracle_options": {"max_num_dir": max(64, x.shape[0])}}
         self.solver = ca.nlpsol("trim", "ipopt", {"x": xs, "p": mus, "f": obj * OBJECTIVE_FACTOR, "g": g}, self._opts)
 
     def _collocation(self, model, x, qs: list, mu, ctrl, lam) -> tuple[ca.Function, list]:
@@ -234,7 +235,7 @@ class TrimProblem:
         d = differentiation_matrix(h)
         pitch = ca.vertcat(*swashplate_pitch(ctrl[0], ctrl[1], ctrl[2], psi_row))
         flight = ca.repmat(ca.vertcat(*steady_flight(mu, lam)), 1, u.n_samples)
-        fast = model.fast(TRIM_FUNCTIONS, self.compiled, self.announce)
+        fast = model.fast(PERIODIC_FUNCTIONS, self.compiled, self.announce)
         loads_map, sens_map = fast["root_loads"].map(u.n_samples), fast["sensitivities"].map(u.n_samples)
         assemble = _collocation_sensitivities(u.n_dof, h)
         residuals, jac_rows, loads = [], [], []

@@ -223,17 +223,16 @@ def test_compiled_code_only_when_it_is_cached(small_case, tmp_path, monkeypatch)
     monkeypatch.setenv("SYMROTOR_CACHE", str(tmp_path / "cache"))
     case = load_case(small_case)
     with compiling(True):
-        assert compiled_route(case, False, None)[0] is False and "virtual machine" in compiled_route(case, False, None)[1]
-        assert compiled_route(case, False, True) == (True, None)
+        assert compiled_route(case, None)[0] is False and "virtual machine" in compiled_route(case, None)[1]
+        assert compiled_route(case, True) == (True, None)
         key = build_blade_model(case.rotor.discretisation).library_key()
         for name in PERIODIC_FUNCTIONS:
             lib = library_path(BLADE_FUNCTIONS[name].name, f"{key}-{name}")
             lib.parent.mkdir(parents=True, exist_ok=True)
             lib.touch()
-        assert compiled_route(case, False, None) == (True, None)
-        assert compiled_route(case, True, None)[0] is False  # the trim's Functions are not there
+        assert compiled_route(case, None) == (True, None)  # the trim needs no other Functions
     with compiling(False):
-        assert compiled_route(case, False, None) == (False, None)
+        assert compiled_route(case, None) == (False, None)
 
 
 def _case_without_its_fuselage(case, tmp_path):
