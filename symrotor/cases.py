@@ -29,6 +29,7 @@ harmonics = 12                      # per blade, time-spectral
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -40,7 +41,7 @@ from .gust import DIRECTIONS, Gust, flight_speed
 from .inflow import INFLOW_MODELS
 from .rotordata import RotorData, parse_rotor
 from .targets import ATTITUDES, CONTROL_NAMES, OBJECTIVES, THRUST_KINDS, TrimSpec
-from .validation import Field, check_table, check_value, load_toml
+from .validation import Field, check_table, check_tables, check_value, load_toml
 
 FLIGHT_FIELDS = {
     "mu": Field(float, "", 0.0, 0.5),
@@ -58,21 +59,34 @@ INFLOW_FIELDS = {
 GUST_FIELDS = {
     "direction": Field(str, "", choices=DIRECTIONS),
     "amplitude": Field(float, "m/s", 0.0, 50.0, low_open=True),
-    "onset": Field(float, "s", 0.0),
-    "length": Field(float, "m", 0.0, low_open=True),
+    "onset": Field(float, "s", 0.0, 1e5),
+    "length": Field(float, "m", 0.1, 1e5),
 }
-SOLVER_FIELDS = {
-    "harmonics": Field(int, "", 1, 40, required=False),
-    "tolerance": Field(float, "", 0.0, 1e-3, low_open=True, required=False, default=1e-10),
-}
+#: Most harmonics of the time-spectral periodic solution.
+MAX_HARMONICS = 40
+
+
+def harmonics_field(n_blades: int, required: bool = False) -> Field:
+    """H of the periodic solution, the one range of a case file's ``[solver] harmonics``, of
+    ``--harmonics`` and of a saved state: at least 2N + 1, so that every hub-load harmonic
+    reported (0 .. 2N + 1, whose N/rev needs the blades' N - 1 .. N + 1) is complete."""
+    return Field(int, "", 2 * n_blades + 1, MAX_HARMONICS, required=required)
+
+
+def solver_fields(n_blades: int) -> dict:
+    """The ``[solver]`` table of a case on a rotor of ``n_blades`` blades."""
+    return {"harmonics": harmonics_field(n_blades),
+            "tolerance": Field(float, "", 1e-14, 1e-3, required=False, default=1e-10)}
+
+
 TRIM_FIELDS = {
     "thrust": Field(str, "", choices=THRUST_KINDS, required=False, default="none"),
     "gross_mass_kg": Field(float, "kg", 0.0, 20000.0, low_open=True, required=False),
     "thrust_N": Field(float, "N", 0.0, 2e5, low_open=True, required=False),
     "CT": Field(float, "", 0.0, 0.05, low_open=True, required=False),
     "attitude": Field(str, "", choices=ATTITUDES, required=False, default="none"),
-    "Mx_Nm": Field(float, "N m", required=False, default=0.0),
-    "My_Nm": Field(float, "N m", required=False, default=0.0),
+    "Mx_Nm": Field(float, "N m", -1e7, 1e7, required=False, default=0.0),
+    "My_Nm": Field(float, "N m", -1e7, 1e7, required=False, default=0.0),
     "flat_plate_area_m2": Field(float, "m^2", 0.0, 20.0, low_open=True, required=False),
     "objective": Field(str, "", choices=OBJECTIVES, required=False, default="least_control"),
 }
@@ -199,11 +213,9 @@ def load_case(path: str | Path) -> Case:
     if "rotor" not in raw:
         raise InputError(source, "rotor", "missing (path of the rotor file, relative to this file)")
     rotor_path = path.parent / check_value(source, "rotor", raw["rotor"], Field(str))
-    if not rotor_path.is_file():
+    if not os.path.lexists(rotor_path):
         raise InputError(source, "rotor", f"rotor file {rotor_path} not found")
-    overrides = raw.get("overrides", [])
-    if not isinstance(overrides, list):
-        raise InputError(source, "overrides", "must be an array of tables ([[overrides]])")
+    overrides = check_tables(source, "overrides", raw.get("overrides", []))
     rotor = parse_rotor(load_toml(rotor_path), str(rotor_path), overrides, source)
 
     flight = _table(source, raw, "flight", FLIGHT_FIELDS)
@@ -216,7 +228,7 @@ def load_case(path: str | Path) -> Case:
         raise InputError(source, "inflow.lambda", "missing: a fixed inflow needs lambda, in [-0.2, 0.3]")
     gust = _table(source, raw, "gust", GUST_FIELDS) if "gust" in raw else {}
     trim = _trim_spec(source, raw) if "trim" in raw else None
-    solver = _table(source, raw, "solver", SOLVER_FIELDS, required=False)
+    solver = _table(source, raw, "solver", solver_fields(rotor.n_blades), required=False)
     harmonics = solver.get("harmonics", 2 * rotor.n_blades + 4)
     return Case(
         source=source, rotor=rotor, mu=flight["mu"], shaft_angle=math.radians(flight["shaft_angle_deg"]),
@@ -231,8 +243,9 @@ def _trim_spec(source: str, raw: dict) -> TrimSpec:
     table = dict(raw["trim"]) if isinstance(raw["trim"], dict) else raw["trim"]
     fix = table.pop("fix", []) if isinstance(table, dict) else []
     t = check_table(source, "trim", table, TRIM_FIELDS)
-    if not isinstance(fix, list) or any(f not in CONTROL_NAMES for f in fix):
-        raise InputError(source, "trim.fix", f"must be a list of control names from {CONTROL_NAMES}")
+    if not isinstance(fix, list) or any(not isinstance(f, str) or f not in CONTROL_NAMES for f in fix) \
+            or len(set(fix)) != len(fix):
+        raise InputError(source, "trim.fix", f"must be a list of distinct control names from {CONTROL_NAMES}")
     value = 0.0
     if t["thrust"] != "none":
         key = TRIM_VALUE_KEY[t["thrust"]]

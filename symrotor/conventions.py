@@ -49,3 +49,8 @@ G0 = 9.80665
 
 #: The field names of a blade, in the order of the generalised coordinates.
 FIELDS = ("flap", "lag", "torsion")
+
+#: Largest magnitude of a generalised coordinate (a tip deflection over R, a tip twist in
+#: rad) a blade can have: beyond it a solution has diverged (a march stops there rather
+#: than run on to overflow), and a saved state holding more is refused.
+MAX_COORDINATE = 10.0

@@ -14,38 +14,40 @@ to: a mass override keeps the base blade's stiffness unless a frequency is also 
 
 from __future__ import annotations
 
+import hashlib
 import math
-from dataclasses import dataclass, fields, replace
+from dataclasses import astuple, dataclass, fields, replace
 from pathlib import Path
 
 from .discretisation import ORDERINGS, BladeDiscretisation
 from .errors import InputError
 from .parameters import BladeParameters
 from .shapes import clamped_free_root, torsion_root
-from .validation import Field, check_table, check_value, load_toml
+from .validation import Field, check_table, check_tables, check_value, load_toml
 
-POS = dict(low=0.0, low_open=True)
-
+# Every number is bounded on both sides, so that no overflow, underflow to zero or NaN can
+# reach a solver: the bounds are far outside any helicopter rotor, well inside what double
+# precision holds in the nondimensional parameters (e.g. stiffness over m Omega^2 R^4).
 ROTOR_FIELDS = {
     "n_blades": Field(int, "", 1, 12),
-    "radius": Field(float, "m", **POS),
-    "omega": Field(float, "rad/s", **POS),
-    "root_offset": Field(float, "m", 0.0),
+    "radius": Field(float, "m", 0.1, 100.0),
+    "omega": Field(float, "rad/s", 0.1, 1000.0),
+    "root_offset": Field(float, "m", 0.0, 50.0),
     "precone_deg": Field(float, "deg", -15.0, 15.0),
 }
 
 #: Physical blade properties (SI, or over R where named so).
 BLADE_FIELDS = {
-    "chord": Field(float, "m", **POS),
-    "mass_per_length": Field(float, "kg/m", **POS),
-    "km": Field(float, "(k_m/R)", 0.0, 0.5, low_open=True),
+    "chord": Field(float, "m", 1e-3, 10.0),
+    "mass_per_length": Field(float, "kg/m", 1e-3, 1e4),
+    "km": Field(float, "(k_m/R)", 1e-3, 0.5),
     "km1": Field(float, "(k_m1/R)", 0.0, 0.5),
     "lift_slope": Field(float, "1/rad", 0.0, 8.0, low_open=True),
     "cd0": Field(float, "", 0.0, 0.5),
     "structural_coupling": Field(float, "", 0.0, 1.0),
-    "flap_stiffness": Field(float, "N m^2", **POS, required=False),
-    "lag_stiffness": Field(float, "N m^2", **POS, required=False),
-    "torsion_stiffness": Field(float, "N m^2", **POS, required=False),
+    "flap_stiffness": Field(float, "N m^2", 0.0, 1e12, low_open=True, required=False),
+    "lag_stiffness": Field(float, "N m^2", 0.0, 1e12, low_open=True, required=False),
+    "torsion_stiffness": Field(float, "N m^2", 0.0, 1e12, low_open=True, required=False),
 }
 
 #: Alternative stiffness inputs: first non-rotating frequency per rev, by stiffness key.
@@ -54,7 +56,8 @@ FREQUENCY_KEYS = {
     "lag_stiffness": "lag_frequency_nonrotating",
     "torsion_stiffness": "torsion_frequency_nonrotating",
 }
-FREQUENCY_FIELDS = {k: Field(float, "per rev", **POS, required=False) for k in FREQUENCY_KEYS.values()}
+FREQUENCY_FIELDS = {k: Field(float, "per rev", 0.0, 100.0, low_open=True, required=False)
+                    for k in FREQUENCY_KEYS.values()}
 
 AIR_FIELDS = {"density": Field(float, "kg/m^3", 0.0, 3.0, low_open=True)}
 
@@ -70,9 +73,13 @@ MODEL_FIELDS = {
 }
 
 REFERENCE_FIELDS = {
-    "lock_number": Field(float, "", **POS, required=False),
-    "solidity": Field(float, "", **POS, required=False),
+    "lock_number": Field(float, "", 0.0, 1000.0, low_open=True, required=False),
+    "solidity": Field(float, "", 0.0, 1.0, low_open=True, required=False),
 }
+
+#: Factors of ``[[overrides]] scale``, and a blade's pitch offset.
+SCALE_FIELD = Field(float, "", 0.0, 100.0, low_open=True, required=False)
+PITCH_OFFSET_FIELD = Field(float, "deg", -10.0, 10.0)
 
 #: Relative mismatch allowed between ``[reference]`` values and those the data imply.
 REFERENCE_TOLERANCE = 0.005
@@ -171,6 +178,13 @@ class RotorData:
         r, e = self.radius, self.root_offset
         inertia = b.mass_per_length * (r**3 - e**3) / 3.0
         return self.air_density * b.lift_slope * b.chord * r**4 / inertia
+
+    def fingerprint(self) -> str:
+        """A hash of everything that defines the rotor's equations (not the file it came from):
+        what a saved state is checked against."""
+        data = (self.n_blades, self.radius, self.omega, self.root_offset, self.precone, self.air_density,
+                tuple(astuple(b) for b in self.blades), astuple(self.discretisation), self.noncirculatory)
+        return hashlib.sha256(repr(data).encode()).hexdigest()[:16]
 
     def distinct_blades(self) -> list[int]:
         """For each blade (0-based), the first blade equal to it: identical blades share a solution."""
@@ -305,10 +319,10 @@ def _override(source: str, k: int, table: dict, base: BladeProperties, rotor: di
             props.pop(key)
     props = _resolve_stiffness(source, prefix, props, table, rotor)
     if "pitch_offset_deg" in table:
-        deg = check_value(source, f"{prefix}.pitch_offset_deg", table["pitch_offset_deg"], Field(float, "deg", -10, 10))
+        deg = check_value(source, f"{prefix}.pitch_offset_deg", table["pitch_offset_deg"], PITCH_OFFSET_FIELD)
         props["pitch_offset"] = math.radians(deg)
     scales = table.get("scale", {})
-    scale_specs = {n: Field(float, "", 0.0, 100.0, low_open=True, required=False) for n in BLADE_FIELDS}
+    scale_specs = dict.fromkeys(BLADE_FIELDS, SCALE_FIELD)
     scales = check_table(source, f"{prefix}.scale", scales, scale_specs)
     for key, factor in scales.items():
         props[key] *= factor
@@ -361,9 +375,7 @@ def parse_rotor(raw: dict, source: str, extra_overrides: list | None = None,
     if model["flap_modes"] + model["lag_modes"] + model["torsion_modes"] == 0:
         raise InputError(source, "model.flap_modes", "at least one mode in all is needed")
     blades = [base] * rotor["n_blades"]
-    overrides = raw.get("overrides", [])
-    if not isinstance(overrides, list):
-        raise InputError(source, "overrides", "must be an array of tables ([[overrides]])")
+    overrides = check_tables(source, "overrides", raw.get("overrides", []))
     seen = set()
     tagged = [(source, k, t) for k, t in enumerate(overrides)]
     tagged += [(extra_source or source, k, t) for k, t in enumerate(extra_overrides or [])]

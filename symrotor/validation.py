@@ -7,6 +7,8 @@ Each field is declared once with its type, unit and allowed range; a bad value r
 from __future__ import annotations
 
 import math
+import os
+import stat
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -63,14 +65,60 @@ class Field:
         return f"in {left}{lo}, {hi}{right}" + (f" {self.unit}" if self.unit else "")
 
 
-def load_toml(path: str | Path) -> dict:
-    """Read a TOML file, turning a missing file or a syntax error into an InputError."""
+def describe(spec: Field) -> str:
+    """The type and range of a field in words, e.g. ``"a number in (0, inf) m"``."""
+    if spec.choices:
+        return spec.describe_range()
+    kind = _TYPE_NAMES[spec.kind]
+    return kind if spec.low is None and spec.high is None else f"{kind} {spec.describe_range()}"
+
+
+#: Largest input file read, bytes (an input file is a few kB; this refuses a wrong file quickly).
+MAX_INPUT_BYTES = 16 * 2**20
+
+
+def read_text(path: str | Path) -> str:
+    """The text of an input file, refusing what is not a readable, non-empty UTF-8 text file.
+
+    Raises
+    ------
+    InputError
+        Naming the file: not found, a directory, a special file (a FIFO would block), not
+        readable, too large, not UTF-8 text, or empty.
+    """
     path = Path(path)
+    source = str(path)
     try:
-        with path.open("rb") as fh:
-            return tomllib.load(fh)
+        st = os.stat(path)
     except FileNotFoundError:
-        raise InputError(str(path), "", "file not found") from None
+        raise InputError(source, "", "file not found") from None
+    except OSError as exc:
+        raise InputError(source, "", f"cannot be read: {exc.strerror or exc}") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise InputError(source, "", "is a directory, not a file")
+    if not stat.S_ISREG(st.st_mode):
+        raise InputError(source, "", "is a special file (device, FIFO or socket), not a file")
+    if st.st_size > MAX_INPUT_BYTES:
+        raise InputError(source, "", f"is {st.st_size / 2**20:.0f} MB, more than an input file can be "
+                                     f"({MAX_INPUT_BYTES // 2**20} MB)")
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise InputError(source, "", f"cannot be read: {exc.strerror or exc}") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(source, "", f"is not UTF-8 text (byte {exc.start})") from None
+    if not text.strip():
+        raise InputError(source, "", "is empty")
+    return text
+
+
+def load_toml(path: str | Path) -> dict:
+    """Read a TOML file (:func:`read_text`), turning a syntax error into an InputError."""
+    text = read_text(path)
+    try:
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(str(path), "", f"not valid TOML: {exc}") from None
 
@@ -141,3 +189,54 @@ def check_table(
         elif spec.default is not None:
             out[key] = spec.default
     return out
+
+
+def check_list(source: str, name: str, value: Any, spec: Field, length: int | None = None,
+               min_length: int = 0) -> list:
+    """Check a list of values, each against ``spec``; return the checked values.
+
+    Parameters
+    ----------
+    source, name : str
+        File and dotted field, for messages (an entry is named ``name[k]``).
+    value : Any
+        The parsed value.
+    spec : Field
+        Declaration of each entry (a boolean is not a number).
+    length : int, optional
+        Exact length required.
+    min_length : int
+        Least length.
+
+    Raises
+    ------
+    InputError
+        If ``value`` is not a list of the right length, or an entry is bad.
+    """
+    count = length if length is not None else min_length
+    size = f"{count}" if length is not None else f"at least {count}"
+    what = f"a list of {size} {'entry' if count == 1 else 'entries'} ({describe(spec)} each)" if count else \
+        f"a list ({describe(spec)} each)"
+    if value is None:
+        raise InputError(source, name, f"missing (required, {what})")
+    if not isinstance(value, list):
+        raise InputError(source, name, f"must be {what} (got {type(value).__name__})")
+    if (length is not None and len(value) != length) or len(value) < min_length:
+        raise InputError(source, name, f"must be {what} (got {len(value)})")
+    return [check_value(source, f"{name}[{k}]", v, spec) for k, v in enumerate(value)]
+
+
+def check_tables(source: str, name: str, value: Any) -> list[dict]:
+    """Check an array of tables (``[[name]]``); return it.
+
+    Raises
+    ------
+    InputError
+        If ``value`` is not a list of tables.
+    """
+    if not isinstance(value, list):
+        raise InputError(source, name, f"must be an array of tables ([[{name}]])")
+    for k, table in enumerate(value):
+        if not isinstance(table, dict):
+            raise InputError(source, f"{name}[{k}]", f"must be a table (got {type(table).__name__})")
+    return value

@@ -91,7 +91,7 @@ def test_bad_rotor_file_exits_cleanly(models_dir, tmp_path, cli):
     res = cli("modes", bad)
     assert res.returncode == 2
     assert "Traceback" not in res.stderr
-    assert f"{bad}: field 'rotor.radius': must be in (0, inf) m (got 0.0)" in res.stderr
+    assert f"{bad}: field 'rotor.radius': must be in [0.1, 100] m (got 0.0)" in res.stderr
 
 
 def _small_case(tmp_path, blade=None, model=None, **tables):
@@ -129,7 +129,7 @@ def _response(tmp_path):
 
 def _trim(tmp_path):
     _, case = _small_case(tmp_path, flight={"mu": 0.1, "shaft_angle_deg": 3.0}, inflow={"model": "momentum"},
-                          solver={"harmonics": 4}, trim={"thrust": "CT", "CT": 0.006, "attitude": "zero_flapping"})
+                          solver={"harmonics": 9}, trim={"thrust": "CT", "CT": 0.006, "attitude": "zero_flapping"})
 
     def check(out):
         # Glauert's momentum theory for the C_T asked: lambda = mu tan(a) + C_T / (2 sqrt(mu^2 + lambda^2)).
@@ -142,7 +142,7 @@ def _trim(tmp_path):
 
 def _stability(tmp_path):
     _, case = _small_case(tmp_path, blade=SOFT_BLADE, model=SOFT_MODEL, flight={"mu": 0.0, "shaft_angle_deg": 0.0},
-                          controls={"theta0_deg": 2.0, "theta1c_deg": 0.0, "theta1s_deg": 0.0}, inflow={"model": "fixed", "lambda": 0.0}, solver={"harmonics": 3})
+                          controls={"theta0_deg": 2.0, "theta1c_deg": 0.0, "theta1s_deg": 0.0}, inflow={"model": "fixed", "lambda": 0.0})
 
     def check(out):
         # The string-like blade flaps like a rigid one: damping ratio gamma/16, gamma = 4.8

@@ -193,7 +193,7 @@ def _bad(models_dir, tmp_path, edit):
     (lambda r: r.update(nodes=[{"name": "x1", "xyz": [-1.6, -0.65, 0.0]}],
                         elements=[{"nodes": ["c0_fp", "x1"], "section": "frame"}]), "elements[0].nodes", "zero-length"),
     (lambda r: r["masses"][0].update(node="tailplane"), "masses[0].node", "unknown node or point"),
-    (lambda r: r["materials"]["aluminium"].update(E=-1.0), "materials.aluminium.E", "(0, inf) Pa"),
+    (lambda r: r["materials"]["aluminium"].update(E=-1.0), "materials.aluminium.E", "[1, 1e+18] Pa"),
     (lambda r: r.update(wings=1), "wings", "unknown table"),
     (lambda r: r.update(supports=[{"node": "hub", "dofs": ["z", "w"]}]), "supports[0].dofs", "list of x, y, z"),
 ])

@@ -23,14 +23,23 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from ..errors import InputError
-from ..validation import Field, check_table, load_toml
+from ..validation import Field, check_list, check_table, check_tables, load_toml
 from .beam import Section
 from .truss import build_truss
 
-POS = dict(low=0.0, low_open=True)
-MATERIAL_FIELDS = {"E": Field(float, "Pa", **POS), "G": Field(float, "Pa", **POS), "density": Field(float, "kg/m^3", **POS)}
-SECTION_FIELDS = {"material": Field(str), "outer_diameter": Field(float, "m", **POS), "wall": Field(float, "m", **POS),
-                  "timoshenko": Field(bool, required=False, default=False)}
+# Every number is bounded on both sides (far outside any airframe), so that no overflow or
+# underflow to zero reaches the eigensolver; the moduli go to 1e18 Pa because the
+# sensitivity study stiffens aluminium a millionfold to reach the rigid airframe.
+MATERIAL_FIELDS = {"E": Field(float, "Pa", 1.0, 1e18), "G": Field(float, "Pa", 1.0, 1e18),
+                   "density": Field(float, "kg/m^3", 1e-3, 1e5)}
+SECTION_FIELDS = {"material": Field(str), "outer_diameter": Field(float, "m", 1e-4, 10.0),
+                  "wall": Field(float, "m", 1e-5, 5.0), "timoshenko": Field(bool, required=False, default=False)}
+#: A coordinate, m (fuselage frame), an orientation vector's entry, a lumped mass and its rotary inertia.
+COORDINATE = Field(float, "m", -1e3, 1e3)
+ORIENTATION = Field(float, "", -1e3, 1e3)
+MASS = Field(float, "kg", 0.0, 1e6)
+INERTIA = Field(float, "kg m^2", 0.0, 1e7)
+STRUCTURE_FIELDS = {"mass": Field(float, "kg", 0.0, 1e6, low_open=True, required=False)}
 #: The six DOFs of a node, in order.
 DIRECTIONS = ("x", "y", "z", "rx", "ry", "rz")
 
@@ -140,11 +149,9 @@ def _default_orientation(xa, xb) -> np.ndarray:
     return np.array([0.0, 0.0, 1.0]) if abs(d[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
 
 
-def _vector(source, name, value, n=3):
-    ok = isinstance(value, list) and len(value) == n and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
-    if not ok:
-        raise InputError(source, name, f"must be a list of {n} numbers")
-    return np.array(value, dtype=float)
+def _vector(source: str, name: str, value, spec: Field = COORDINATE) -> np.ndarray:
+    """Three checked numbers (:func:`symrotor.validation.check_list`)."""
+    return np.array(check_list(source, name, value, spec, length=3), dtype=float)
 
 
 def _materials_and_sections(source: str, raw: dict) -> dict:
@@ -172,7 +179,7 @@ TOP = ("materials", "sections", "truss", "nodes", "elements", "masses", "points"
 
 def _node_list(source: str, raw: dict, nodes: list) -> tuple[list, dict, np.ndarray]:
     """Node names, their index and coordinates: the truss's nodes, then ``[[nodes]]``."""
-    for k, n in enumerate(raw.get("nodes", [])):
+    for k, n in enumerate(check_tables(source, "nodes", raw.get("nodes", []))):
         check_table(source, f"nodes[{k}]", {kk: v for kk, v in n.items() if kk != "xyz"}, {"name": Field(str)}, ("xyz",))
         nodes.append((n["name"], list(_vector(source, f"nodes[{k}].xyz", n.get("xyz")))))
     names = [n for n, _ in nodes]
@@ -184,7 +191,7 @@ def _node_list(source: str, raw: dict, nodes: list) -> tuple[list, dict, np.ndar
 
 def _element_list(source: str, raw: dict, elems: list, index: dict, xyz: np.ndarray, sections: dict) -> list:
     """Elements of the truss and of ``[[elements]]``, checked against nodes and sections."""
-    for k, e in enumerate(raw.get("elements", [])):
+    for k, e in enumerate(check_tables(source, "elements", raw.get("elements", []))):
         check_table(source, f"elements[{k}]", {kk: v for kk, v in e.items() if kk not in ("nodes", "orientation")},
                     {"section": Field(str), "group": Field(str, required=False, default="structure")},
                     ("nodes", "orientation"))
@@ -200,19 +207,49 @@ def _element_list(source: str, raw: dict, elems: list, index: dict, xyz: np.ndar
         if sec not in sections:
             raise InputError(source, f"{where}.section", f"unknown section '{sec}'; known: {', '.join(sections)}")
         ia, ib = index[a], index[b]
-        if np.linalg.norm(xyz[ib] - xyz[ia]) < 1e-9:
-            raise InputError(source, f"{where}.nodes", f"zero-length element between '{a}' and '{b}'")
-        orient = _default_orientation(xyz[ia], xyz[ib]) if orient is None else _vector(source, f"{where}.orientation", orient)
-        d = (xyz[ib] - xyz[ia]) / np.linalg.norm(xyz[ib] - xyz[ia])
-        if np.linalg.norm(np.cross(d, orient)) < 1e-6 * np.linalg.norm(orient):
-            raise InputError(source, f"{where}.orientation", "must not be parallel to the element")
-        elements.append(Element(ia, ib, sec, orient, group))
+        orient = None if orient is None else _vector(source, f"{where}.orientation", orient, ORIENTATION)
+        elements.append(Element(ia, ib, sec, check_element_geometry(source, where, xyz[ia], xyz[ib], orient,
+                                                                    (a, b)), group))
     return elements
+
+
+def check_element_geometry(source: str, where: str, xa: np.ndarray, xb: np.ndarray, orientation: np.ndarray | None,
+                           names: tuple) -> np.ndarray:
+    """Check that an element has a length and an orientation vector off its axis; return the
+    orientation (the default one if None).
+
+    Parameters
+    ----------
+    source, where : str
+        File and element, for messages (``where.nodes``, ``where.orientation``).
+    xa, xb : numpy.ndarray
+        Its end nodes' coordinates, m.
+    orientation : numpy.ndarray or None
+        The vector in its local x-y plane, as given.
+    names : tuple
+        Its end nodes' names, for the message.
+
+    Raises
+    ------
+    InputError
+        For a zero-length element, or a zero orientation vector or one parallel to it.
+    """
+    if np.linalg.norm(xb - xa) < 1e-9:
+        raise InputError(source, f"{where}.nodes", f"zero-length element between '{names[0]}' and '{names[1]}'")
+    orient = _default_orientation(xa, xb) if orientation is None else orientation
+    d = (xb - xa) / np.linalg.norm(xb - xa)
+    if np.linalg.norm(orient) < 1e-9:
+        raise InputError(source, f"{where}.orientation", "must not be zero")
+    if np.linalg.norm(np.cross(d, orient)) < 1e-6 * np.linalg.norm(orient):
+        raise InputError(source, f"{where}.orientation", "must not be parallel to the element")
+    return orient
 
 
 def _point_table(source: str, raw: dict, points: dict, index: dict) -> dict:
     """Named points (the truss's, then ``[points]``) as node indices."""
     table = raw.get("points", {})
+    if not isinstance(table, dict):
+        raise InputError(source, "points", "must be a table of node names by point name")
     points = {**points, **check_table(source, "points", table, {k: Field(str) for k in table})}
     for name, node in points.items():
         if node not in index:
@@ -231,13 +268,11 @@ def _node_of(source: str, name: str, target: str, points: dict, index: dict) -> 
 def _mass_list(source: str, raw: dict, points: dict, index: dict) -> list:
     """The ``[[masses]]`` at named points or nodes."""
     masses = []
-    for k, m in enumerate(raw.get("masses", [])):
+    for k, m in enumerate(check_tables(source, "masses", raw.get("masses", []))):
         check_table(source, f"masses[{k}]", {kk: v for kk, v in m.items() if kk != "inertia"},
-                    {"node": Field(str), "mass": Field(float, "kg", 0.0), "group": Field(str)}, ("inertia",))
+                    {"node": Field(str), "mass": MASS, "group": Field(str)}, ("inertia",))
         node = _node_of(source, f"masses[{k}].node", m["node"], points, index)
-        inertia = _vector(source, f"masses[{k}].inertia", m["inertia"]) if "inertia" in m else np.zeros(3)
-        if np.any(inertia < 0):
-            raise InputError(source, f"masses[{k}].inertia", "must be >= 0 kg m^2")
+        inertia = _vector(source, f"masses[{k}].inertia", m["inertia"], INERTIA) if "inertia" in m else np.zeros(3)
         masses.append(LumpedMass(node, float(m["mass"]), inertia, m["group"]))
     return masses
 
@@ -245,11 +280,11 @@ def _mass_list(source: str, raw: dict, points: dict, index: dict) -> list:
 def _support_list(source: str, raw: dict, points: dict, index: dict) -> list:
     """The global DOFs held by ``[[supports]]``, sorted."""
     supports = []
-    for k, sp in enumerate(raw.get("supports", [])):
+    for k, sp in enumerate(check_tables(source, "supports", raw.get("supports", []))):
         check_table(source, f"supports[{k}]", {kk: v for kk, v in sp.items() if kk != "dofs"}, {"node": Field(str)}, ("dofs",))
         node = _node_of(source, f"supports[{k}].node", sp["node"], points, index)
         held = sp.get("dofs", list(DIRECTIONS))
-        if not isinstance(held, list) or any(d not in DIRECTIONS for d in held):
+        if not isinstance(held, list) or not held or any(not isinstance(d, str) or d not in DIRECTIONS for d in held):
             raise InputError(source, f"supports[{k}].dofs", "must be a list of x, y, z, rx, ry, rz")
         supports += [6 * node + DIRECTIONS.index(d) for d in held]
     return sorted(set(supports))
@@ -272,7 +307,7 @@ def parse_fuselage(raw: dict, source: str) -> FuselageModel:
     supports = _support_list(source, raw, points, index)
     model = FuselageModel(source, names, xyz, sections, elements, masses, points, supports)
     check_connectivity(model)
-    structure = check_table(source, "structure", raw.get("structure", {}), {"mass": Field(float, "kg", **POS, required=False)})
+    structure = check_table(source, "structure", raw.get("structure", {}), STRUCTURE_FIELDS)
     if "mass" in structure:
         scale = structure["mass"] / model.structural_mass()
         model = replace(model, sections={n: _scaled(s, scale) for n, s in model.sections.items()})

@@ -12,31 +12,51 @@ section comes back Euler-Bernoulli) into a :class:`FuselageModel`.
 
 from __future__ import annotations
 
+import contextlib
+import io
+import logging
+import math
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, SymrotorError
 from ..io import atomic_path
+from ..validation import Field, check_list, check_value, read_text
 from .beam import Section
-from .model import Element, FuselageModel, LumpedMass, check_connectivity
+from .model import (COORDINATE, INERTIA, MASS, MATERIAL_FIELDS, ORIENTATION, Element, FuselageModel, LumpedMass,
+                    check_connectivity, check_element_geometry)
 
 #: pyNastran's value of a blank PBAR K1/K2: no transverse shear flexibility.
 NO_SHEAR = 1.0e8
 SUPPORT_SET = 1
 
 
+#: Why a deck cannot be read or written without the optional extra.
+NEEDS_PYNASTRAN = "Nastran bulk data needs pyNastran: pip install 'symrotor[nastran]'"
+
+
+def available() -> bool:
+    """Whether pyNastran can be imported (the ``symrotor[nastran]`` extra)."""
+    try:
+        import pyNastran.bdf.bdf  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
 def _bdf():
     try:
         from pyNastran.bdf.bdf import BDF
     except ImportError:  # pragma: no cover - depends on the environment
-        raise InputError("argument", "--export-bdf", "needs pyNastran: pip install 'symrotor[nastran]'") from None
+        raise SymrotorError(NEEDS_PYNASTRAN) from None
     return BDF
 
 
 def export_bdf(model: FuselageModel, path: str | Path, n_modes: int = 40) -> None:
     """Write the model as a Nastran SOL 103 bulk data file (atomically)."""
-    bdf = _bdf()(debug=None)
+    bdf = _bdf()(log=_quiet_log())
     from pyNastran.bdf.case_control_deck import CaseControlDeck
 
     bdf.sol = 103
@@ -82,14 +102,70 @@ def _tag(comment: str, key: str) -> str | None:
     return None
 
 
-def import_bdf(path: str | Path) -> FuselageModel:
-    """Read GRID, CBAR/CBEAM, PBAR/PBEAM, MAT1 and CONM2 cards into a fuselage model."""
+#: Bounds of a section's PBAR/PBEAM values (far outside any airframe, as a fuselage file's).
+SECTION_FIELDS = {"A": Field(float, "m^2", 1e-12, 10.0), "I1": Field(float, "m^4", 1e-20, 10.0),
+                  "I2": Field(float, "m^4", 1e-20, 10.0), "J": Field(float, "m^4", 1e-20, 10.0)}
+#: The MAT1 values a section needs, by card field, with the fuselage file's bounds.
+MAT1_FIELDS = {"E": MATERIAL_FIELDS["E"], "G": MATERIAL_FIELDS["G"], "RHO": MATERIAL_FIELDS["density"]}
+#: The cards :func:`import_bdf` reads (EIGRL, ENDDATA and PARAM are passed over); any other is refused.
+CARDS_READ = ("GRID", "CBAR", "CBEAM", "PBAR", "PBEAM", "MAT1", "CONM2", "SPC1", "EIGRL", "ENDDATA", "PARAM")
+#: Longest message of pyNastran's quoted in an error (its own run to many lines).
+MESSAGE_CHARS = 240
+
+
+def _one_line(exc: Exception) -> str:
+    """pyNastran's message of ``exc`` as one line, shortened."""
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    return text if len(text) <= MESSAGE_CHARS else text[:MESSAGE_CHARS - 3] + "..."
+
+
+def _quiet_log() -> logging.Logger:
+    """A logger that drops pyNastran's messages (it logs card tracebacks at ERROR level)."""
+    log = logging.getLogger("symrotor.nastran")
+    if not log.handlers:
+        log.addHandler(logging.NullHandler())
+    log.propagate = False
+    return log
+
+
+def _read_deck(path: str | Path):
+    """The parsed deck (pyNastran's BDF, not cross-referenced).
+
+    Raises
+    ------
+    InputError
+        Naming the file: not a readable text file (:func:`symrotor.validation.read_text`)
+        or not bulk data pyNastran can read, with its message on one line.
+    """
     source = str(path)
-    bdf = _bdf()(debug=None)
+    read_text(path)  # missing, a directory, a special file, not UTF-8, empty: one line each
+    bdf = _bdf()(log=_quiet_log())
     try:
-        bdf.read_bdf(source, xref=False, punch=False)
-    except Exception as exc:  # pyNastran raises many kinds
-        raise InputError(source, "", f"not a readable bulk data file: {exc}") from None
+        # pyNastran prints a bad card (the error says it) and warns of values that the checks
+        # below refuse in one line each.
+        with contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            bdf.read_bdf(source, xref=False, punch=False)
+    except Exception as exc:  # pyNastran raises many kinds, with messages of many lines
+        raise InputError(source, "", f"not a readable bulk data file: {_one_line(exc)}") from None
+    return bdf
+
+
+def import_bdf(path: str | Path) -> FuselageModel:
+    """Read GRID, CBAR/CBEAM, PBAR/PBEAM, MAT1, CONM2 and SPC1 cards into a fuselage model.
+
+    Raises
+    ------
+    InputError
+        Naming the file and the card: a deck pyNastran cannot read, a card of a kind not
+        supported, a reference to a card that is missing, or a value out of the range a
+        fuselage file accepts.
+    """
+    source = str(path)
+    bdf = _read_deck(path)
+    for card in bdf.card_count:
+        if card not in CARDS_READ:  # not silently dropped: an RBE2 or a CELAS would change the model
+            raise InputError(source, card, f"cards of this kind are not supported (read: {', '.join(CARDS_READ)})")
     ids = sorted(bdf.nodes)
     index = {nid: i for i, nid in enumerate(ids)}
     names, points = [], {}
@@ -99,34 +175,80 @@ def import_bdf(path: str | Path) -> FuselageModel:
         p = _tag(g.comment, "point")
         if p:
             points[p] = index[nid]
-    xyz = np.array([bdf.nodes[nid].xyz for nid in ids], dtype=float)
-    sections = {}
-    for pid, prop in bdf.properties.items():
-        mat = bdf.materials[prop.mid]
-        shear = None
-        if prop.type == "PBAR":
-            area, i1, i2, j = prop.A, prop.i1, prop.i2, prop.j
-            shear = _shear_factor(source, pid, prop.k1, prop.k2)
-        elif prop.type == "PBEAM":
-            area, i1, i2, j = prop.A[0], prop.i1[0], prop.i2[0], prop.j[0]
-        else:
-            raise InputError(source, f"property {pid}", f"{prop.type} is not supported (PBAR, PBEAM)")
-        sections[f"p{pid}"] = Section(area, i2, i1, j, mat.e, mat.g, mat.rho, shear)
-    elements = []
-    for eid, el in sorted(bdf.elements.items()):
-        if el.type not in ("CBAR", "CBEAM"):
-            raise InputError(source, f"element {eid}", f"{el.type} is not supported (CBAR, CBEAM)")
-        if el.x is None:
-            raise InputError(source, f"element {eid}", "needs an orientation vector (X1, X2, X3), not G0")
-        a, b = (index[n] for n in el.node_ids)
-        elements.append(Element(a, b, f"p{el.pid}", np.array(el.x, dtype=float), _tag(el.comment, "group") or "structure"))
-    masses = []
-    for _, m in sorted(bdf.masses.items()):
-        inertia = np.array([m.I[0], m.I[2], m.I[5]], dtype=float)
-        masses.append(LumpedMass(index[m.nid], float(m.mass), inertia, _tag(m.comment, "group") or "mass"))
+    xyz = np.array([check_list(source, f"GRID {nid}", [float(x) for x in bdf.nodes[nid].xyz], COORDINATE, length=3)
+                    for nid in ids], dtype=float).reshape(-1, 3)
+    for nid in ids:
+        _basic_frame(source, f"GRID {nid}", ("CP", bdf.nodes[nid].cp), ("CD", bdf.nodes[nid].cd))
+    sections = {f"p{pid}": _section(source, bdf, pid, prop) for pid, prop in bdf.properties.items()}
+    elements = [_element(source, index, xyz, sections, eid, el) for eid, el in sorted(bdf.elements.items())]
+    masses = [_mass(source, index, m) for _, m in sorted(bdf.masses.items())]
     model = FuselageModel(source, names, xyz, sections, elements, masses, points, _read_supports(source, bdf, index))
     check_connectivity(model)
     return model
+
+
+def _section(source: str, bdf, pid: int, prop) -> Section:
+    """The section of a PBAR or PBEAM card and its MAT1, every value checked."""
+    where = f"property {pid}"
+    if prop.type == "PBAR":
+        values, shear = (prop.A, prop.i1, prop.i2, prop.j), _shear_factor(source, pid, prop.k1, prop.k2)
+    elif prop.type == "PBEAM":
+        values, shear = (prop.A[0], prop.i1[0], prop.i2[0], prop.j[0]), None
+    else:
+        raise InputError(source, where, f"{prop.type} is not supported (PBAR, PBEAM)")
+    area, i1, i2, j = (check_value(source, f"{where}.{name}", _number(v), spec)
+                       for (name, spec), v in zip(SECTION_FIELDS.items(), values))
+    mat = bdf.materials.get(prop.mid)
+    if mat is None or mat.type != "MAT1":
+        raise InputError(source, where, f"refers to material {prop.mid}, which has no MAT1 card")
+    if mat.nu is not None and not math.isfinite(mat.nu):  # unused (E and G define the section), yet not NaN
+        raise InputError(source, f"material {prop.mid}.NU", f"must be a finite number (got {mat.nu})")
+    e, g, rho = (check_value(source, f"material {prop.mid}.{name}", _number(v), spec)
+                 for (name, spec), v in zip(MAT1_FIELDS.items(), (mat.e, mat.g, mat.rho)))
+    # Nastran: I1 bends in plane 1 (element x-y), i.e. about local z.
+    return Section(area, i2, i1, j, e, g, rho, shear)
+
+
+def _basic_frame(source: str, where: str, *fields: tuple) -> None:
+    """Refuse a card whose coordinate systems (``(name, id)`` pairs) are not the basic one."""
+    for name, cid in fields:
+        if cid not in (None, 0):
+            raise InputError(source, f"{where}.{name}", f"coordinate system {cid}: only the basic one (0 or blank) "
+                                                       "is supported")
+
+
+def _element(source: str, index: dict, xyz: np.ndarray, sections: dict, eid: int, el) -> Element:
+    """A CBAR or CBEAM card as an element, its nodes, property and orientation checked."""
+    where = f"element {eid}"
+    if el.type not in ("CBAR", "CBEAM"):
+        raise InputError(source, where, f"{el.type} is not supported (CBAR, CBEAM)")
+    if el.x is None:
+        raise InputError(source, where, "needs an orientation vector (X1, X2, X3), not G0")
+    if f"p{el.pid}" not in sections:
+        raise InputError(source, where, f"refers to property {el.pid}, which has no PBAR or PBEAM card")
+    if el.pa or el.pb or np.any(el.wa) or np.any(el.wb):
+        raise InputError(source, where, "pin flags (PA, PB) and offsets (W1A .. W3B) are not supported")
+    a, b = (_grid(source, index, n, where) for n in el.node_ids)
+    orientation = np.array(check_list(source, f"{where}.orientation", [_number(x) for x in el.x], ORIENTATION,
+                                      length=3))
+    orientation = check_element_geometry(source, where, xyz[a], xyz[b], orientation, tuple(el.node_ids))
+    return Element(a, b, f"p{el.pid}", orientation, _tag(el.comment, "group") or "structure")
+
+
+def _mass(source: str, index: dict, m) -> LumpedMass:
+    """A CONM2 card as a lumped mass, its mass and rotary inertias (I11, I22, I33) checked."""
+    where = f"mass {m.eid}"
+    _basic_frame(source, where, ("CID", m.cid))
+    if np.any(m.X) or np.any(m.I[[1, 3, 4]]):
+        raise InputError(source, where, "offsets (X1 .. X3) and products of inertia (I21, I31, I32) are not supported")
+    mass = check_value(source, f"{where}.M", _number(m.mass), MASS)
+    inertia = check_list(source, f"{where}.I", [_number(m.I[k]) for k in (0, 2, 5)], INERTIA, length=3)
+    return LumpedMass(_grid(source, index, m.nid, where), mass, np.array(inertia), _tag(m.comment, "group") or "mass")
+
+
+def _number(value):
+    """A card's numeric field as a Python float (None, a blank, stays None: reported missing)."""
+    return None if value is None else float(value)
 
 
 def _shear_factor(source: str, pid: int, k1, k2) -> float | None:
@@ -138,6 +260,13 @@ def _shear_factor(source: str, pid: int, k1, k2) -> float | None:
     return float(k1)
 
 
+def _grid(source: str, index: dict, nid: int, where: str) -> int:
+    """The node index of GRID ``nid``, named by the card ``where`` that refers to it."""
+    if nid not in index:
+        raise InputError(source, where, f"refers to node {nid}, which has no GRID card")
+    return index[nid]
+
+
 def _read_supports(source: str, bdf, index: dict) -> list[int]:
     """Global DOFs held by the deck's SPC1 cards."""
     held = []
@@ -146,5 +275,6 @@ def _read_supports(source: str, bdf, index: dict) -> list[int]:
             if card.type != "SPC1":
                 raise InputError(source, f"constraint set {sid}", f"{card.type} is not supported (SPC1)")
             for nid in card.node_ids:
-                held += [6 * index[nid] + int(c) - 1 for c in str(card.components)]
+                node = _grid(source, index, nid, f"constraint set {sid}")
+                held += [6 * node + int(c) - 1 for c in str(card.components)]
     return sorted(set(held))

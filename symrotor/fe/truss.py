@@ -16,9 +16,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ..validation import Field, check_table
+from ..validation import Field, check_list, check_table
 
-POS = dict(low=0.0, low_open=True)
+#: A length, m, and a coordinate, m (fuselage frame), as the fuselage file bounds them.
+LENGTH = dict(low=1e-3, high=100.0)
+COORDINATE = Field(float, "m", -100.0, 100.0)
 
 #: The named points the truss provides (what the cabin-vibration analyses look for).
 HELICOPTER_POINTS = ("hub", "port", "starboard", "engine", "tail_gearbox", "end_plate")
@@ -27,15 +29,17 @@ HELICOPTER_POINTS = ("hub", "port", "starboard", "engine", "tail_gearbox", "end_
 ROLES = ("frame", "longeron", "diagonal", "boom", "mast", "strut")
 
 SCALARS = {
-    "cabin_half_width": Field(float, "m", **POS), "floor_z": Field(float, "m"), "roof_z": Field(float, "m"),
-    "engine_half_width": Field(float, "m", **POS), "engine_floor_z": Field(float, "m"),
-    "boom_end_x": Field(float, "m"), "boom_bays": Field(int, "", 1, 40),
-    "boom_root_half_width": Field(float, "m", **POS), "boom_tip_half_width": Field(float, "m", **POS),
-    "boom_root_height": Field(float, "m", **POS), "boom_tip_height": Field(float, "m", **POS),
-    "boom_top_z": Field(float, "m"), "gearbox_z": Field(float, "m"), "hub_z": Field(float, "m"),
-    "engine_mount_z": Field(float, "m"), "end_plate_offset": Field(float, "m", **POS),
+    "cabin_half_width": Field(float, "m", **LENGTH), "floor_z": COORDINATE, "roof_z": COORDINATE,
+    "engine_half_width": Field(float, "m", **LENGTH), "engine_floor_z": COORDINATE,
+    "boom_end_x": COORDINATE, "boom_bays": Field(int, "", 1, 40),
+    "boom_root_half_width": Field(float, "m", **LENGTH), "boom_tip_half_width": Field(float, "m", **LENGTH),
+    "boom_root_height": Field(float, "m", **LENGTH), "boom_tip_height": Field(float, "m", **LENGTH),
+    "boom_top_z": COORDINATE, "gearbox_z": COORDINATE, "hub_z": COORDINATE,
+    "engine_mount_z": COORDINATE, "end_plate_offset": Field(float, "m", **LENGTH),
 }
-STATION_LISTS = ("cabin_stations", "engine_stations")
+#: The station lists and the fewest stations each needs: two cabin frames carry the
+#: transmission struts, one engine-bay frame the engine mount and the boom root.
+STATION_LISTS = {"cabin_stations": 2, "engine_stations": 1}
 
 
 class _Truss:
@@ -62,20 +66,20 @@ def truss_parameters(source: str, table: dict) -> tuple[dict, dict]:
     InputError
         Naming the file and the ``truss.*`` field.
     """
-    raw = {k: v for k, v in table.items() if k not in STATION_LISTS + ("sections",)}
+    if not isinstance(table, dict):
+        raise InputError(source, "truss", "must be a table")
+    raw = {k: v for k, v in table.items() if k not in (*STATION_LISTS, "sections")}
     p = check_table(source, "truss", raw, SCALARS)
-    for k in STATION_LISTS:
-        if k not in table or not isinstance(table[k], list) or not all(isinstance(v, (int, float)) for v in table[k]):
-            raise InputError(source, f"truss.{k}", "must be a list of stations x, m (increasing)")
-        if any(b <= a for a, b in zip(table[k], table[k][1:])):
+    for k, fewest in STATION_LISTS.items():
+        p[k] = check_list(source, f"truss.{k}", table.get(k), COORDINATE, min_length=fewest)
+        if any(b <= a for a, b in zip(p[k], p[k][1:])):
             raise InputError(source, f"truss.{k}", "stations must increase")
-        p[k] = [float(v) for v in table[k]]
     sec = table.get("sections")
     if not isinstance(sec, dict):
         raise InputError(source, "truss.sections", "must be a table mapping " + ", ".join(ROLES) + " to section names")
-    for r in ROLES:
-        if r not in sec:
-            raise InputError(source, f"truss.sections.{r}", "missing (a section name)")
+    sec = check_table(source, "truss.sections", sec, {r: Field(str) for r in ROLES})
+    if p["engine_stations"][0] <= p["cabin_stations"][-1]:
+        raise InputError(source, "truss.engine_stations", f"must be aft of the last cabin station ({p['cabin_stations'][-1]:g} m)")
     if p["boom_end_x"] <= p["engine_stations"][-1]:
         raise InputError(source, "truss.boom_end_x", f"must be aft of the last engine station ({p['engine_stations'][-1]:g} m)")
     return p, sec
@@ -193,9 +197,8 @@ def build_truss(source: str, table: dict) -> tuple[list, list, dict]:
     t = _Truss(sections)
     frames = _cabin(t, p)
     bay = _engine_bay(t, p, frames[-1])
-    boom = _tail_boom(t, p, bay[-1] if bay else frames[-1])
-    if len(p["engine_stations"]):  # the boom root also ties to the other roof corner
-        t.beam(bay[-1]["rs"], boom[0]["t"], "boom", "tail_boom")
+    boom = _tail_boom(t, p, bay[-1])
+    t.beam(bay[-1]["rs"], boom[0]["t"], "boom", "tail_boom")  # the boom root also ties to the other roof corner
     hub = _transmission(t, p, frames)
     eng = _engine_mount(t, p, frames[-1], bay[-1])
     end = _end_plate(t, p, boom[-1])
