@@ -12,6 +12,7 @@ import math
 from dataclasses import replace
 from pathlib import Path
 
+from common import out_directory
 from symrotor.models import build_blade_model
 from symrotor.io import write_text
 from symrotor.modes import natural_modes, steady_deflection
@@ -64,7 +65,7 @@ def convergence_table(rotor, theta_deg: float = 10.8) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out")
+    ap.add_argument("--out", default="out", type=out_directory)
     args = ap.parse_args()
     rotor = load_rotor(ROTOR)
     text = (

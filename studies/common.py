@@ -1,13 +1,15 @@
-"""Shared helpers of the study scripts: paths, CSV and Markdown output."""
+"""Shared helpers of the study scripts: paths, the checked ``--out``, CSV and Markdown output."""
 
 from __future__ import annotations
 
+import argparse
 import csv
 import io
 import math
 from pathlib import Path
 
-from symrotor.io import write_text
+from symrotor.errors import InputError
+from symrotor.io import Output, check_output, write_text
 
 ROOT = Path(__file__).resolve().parents[1]
 MODELS = ROOT / "models"
@@ -36,6 +38,16 @@ def march_through_gust(gust_case: str, trim_case: str, dpsi_deg: float = 2.0, **
     sim = simulate(case, revs, dpsi_deg, start="trim", trim_case=load_case(CASES / trim_case),
                    gust_time_offset=GUST_MARCH_START, **options)
     return sim.start.case, sim.result
+
+
+def out_directory(text: str) -> Path:
+    """The argparse ``type`` of a study's ``--out``: the directory, checked before the study
+    computes anything (:func:`symrotor.io.check_output`), so that a bad path is one line and
+    exit status 2 at once rather than a traceback after the work."""
+    try:
+        return check_output(text, Output("directory"), "--out")
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(exc.problem) from None
 
 
 def write_csv(path: Path, header: list[str], rows: list[list]) -> None:

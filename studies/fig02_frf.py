@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from common import MODELS, write_csv
+from common import MODELS, out_directory, write_csv
 from symrotor.cabin import HUB_DOFS, CabinTransfer
 from symrotor.plotting import frf_plot
 from symrotor.rotordata import load_rotor
@@ -19,7 +19,7 @@ from symrotor.rotordata import load_rotor
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out")
+    ap.add_argument("--out", default="out", type=out_directory)
     out = Path(ap.parse_args().out)
     cabin = CabinTransfer(MODELS / "fuselage_truss.toml", [("port", "z")])
     freq = np.linspace(0.0, 60.0, 6001)

@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from common import CASES, markdown_table, write_csv  # noqa: E402
+from common import CASES, markdown_table, out_directory, write_csv  # noqa: E402
 from symrotor.cases import load_case  # noqa: E402
 from symrotor.io import save_figure, write_text  # noqa: E402
 from symrotor.response import solve_periodic  # noqa: E402
@@ -79,7 +79,7 @@ def thrust_asymmetry(mu: float, out: Path) -> list:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out")
+    ap.add_argument("--out", default="out", type=out_directory)
     out = Path(ap.parse_args().out)
     text = []
     for rotor in ("rotor2", "rotor4"):

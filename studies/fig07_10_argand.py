@@ -22,7 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from common import CASES, MODELS, write_csv  # noqa: E402
+from common import CASES, MODELS, out_directory, write_csv  # noqa: E402
 from symrotor.cabin import CabinTransfer, hub_load_vector  # noqa: E402
 from symrotor.cases import load_case  # noqa: E402
 from symrotor.io import save_figure  # noqa: E402
@@ -47,7 +47,7 @@ def segments(case_file: str, n: int, h_frf) -> list[tuple[str, np.ndarray]]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out")
+    ap.add_argument("--out", default="out", type=out_directory)
     out = Path(ap.parse_args().out)
     cabin = CabinTransfer(MODELS / "fuselage_truss.toml", [("port", "z"), ("starboard", "z")])
     for fig_no, case_file, n in FIGURES:

@@ -21,12 +21,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from common import GUST_MARCH_START, march_through_gust, write_csv  # noqa: E402
+from common import GUST_MARCH_START, march_through_gust, out_directory, write_csv  # noqa: E402
 from symrotor.io import save_figure  # noqa: E402
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out")
+    ap.add_argument("--out", default="out", type=out_directory)
     ap.add_argument("--dpsi-deg", type=float, default=2.0)
     args = ap.parse_args()
     out = Path(args.out)

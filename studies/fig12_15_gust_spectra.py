@@ -24,7 +24,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from common import MODELS, march_through_gust, write_csv  # noqa: E402
+from common import MODELS, march_through_gust, out_directory, write_csv  # noqa: E402
 from symrotor.cabin import CabinTransfer, hub_load_vector  # noqa: E402
 from symrotor.io import save_figure  # noqa: E402
 
@@ -33,7 +33,7 @@ FIGURES = ((12, "vertical", 0.05), (13, "vertical", 0.15), (14, "horizontal", 0.
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out")
+    ap.add_argument("--out", default="out", type=out_directory)
     out = Path(ap.parse_args().out)
     cabin = CabinTransfer(MODELS / "fuselage_truss.toml", [("port", "z")])
     for fig_no, direction, mu in FIGURES:

@@ -31,7 +31,7 @@ from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from common import CASES, MODELS, markdown_table, write_csv  # noqa: E402
+from common import CASES, MODELS, markdown_table, out_directory, write_csv  # noqa: E402
 from symrotor.cabin import CabinTransfer, hub_load_vector  # noqa: E402
 from symrotor.cases import load_case  # noqa: E402
 from symrotor.conventions import G0  # noqa: E402
@@ -241,7 +241,7 @@ def spread(rows: list[dict], zeta: float, margin: float = PLAUSIBLE_MARGIN) -> t
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out")
+    ap.add_argument("--out", default="out", type=out_directory)
     out = Path(ap.parse_args().out)
     omega, loads = hub_harmonics()
     rev = omega / (2 * np.pi)

@@ -23,7 +23,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from common import ROOT  # noqa: E402
+from common import ROOT, out_directory  # noqa: E402
 from symrotor import __version__  # noqa: E402
 from symrotor.io import write_text  # noqa: E402
 
@@ -99,7 +99,7 @@ def report(records: list[dict], out: Path) -> str:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out/paper", help="directory for every study's files and REPORT.md")
+    ap.add_argument("--out", default="out/paper", type=out_directory, help="directory for every study's files and REPORT.md")
     ap.add_argument("--only", nargs="+", choices=[n for n, _ in STUDIES], help="run only these studies")
     ap.add_argument("--json", action="store_true", help="print one JSON summary, no progress lines")
     args = ap.parse_args()

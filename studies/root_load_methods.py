@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from common import CASES, markdown_table
+from common import CASES, markdown_table, out_directory
 from symrotor.models import build_blade_model
 from symrotor.cases import load_case
 from symrotor.io import write_text
@@ -63,7 +63,7 @@ def ordering_table(case) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out")
+    ap.add_argument("--out", default="out", type=out_directory)
     out = Path(ap.parse_args().out)
     case = load_case(CASE)
     text = ("## Root loads (N, N m) by force summation and modal method, mu = 0.15\n\n" + methods_table(case)

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from common import CASES, markdown_table, write_csv
+from common import CASES, markdown_table, out_directory, write_csv
 from symrotor.cases import load_case
 from symrotor.io import write_text
 from symrotor.trim import TrimSpec, solve_trim
@@ -48,7 +48,7 @@ def definitions(case, rotor_name):
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out")
+    ap.add_argument("--out", default="out", type=out_directory)
     out = Path(ap.parse_args().out)
     rows, errors = [], {}
     for (rotor, mu), paper in TABLE4.items():

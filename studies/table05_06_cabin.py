@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from common import CASES, MODELS, markdown_table, write_csv
+from common import CASES, MODELS, markdown_table, out_directory, write_csv
 from symrotor.cabin import CabinTransfer, hub_load_vector
 from symrotor.cases import load_case
 from symrotor.conventions import G0
@@ -29,7 +29,7 @@ PAPER = {(0.05, 1): (0.01480, 0.0152), (0.05, 4): (0.0009, 0.0009),
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out")
+    ap.add_argument("--out", default="out", type=out_directory)
     out = Path(ap.parse_args().out)
     cabin = CabinTransfer(MODELS / "fuselage_truss.toml", [("port", "z"), ("starboard", "z")])
     rows = []

@@ -6,8 +6,11 @@ the CasADi version, the compiler flag and symrotor's own source files; never the
 properties, which stay inputs), and loaded from the cache on later runs. Missing libraries
 are compiled by concurrent compiler processes, one per core. Two processes building the
 same library at once are safe: each compiles to a temporary file and renames it into
-place. Without a C compiler the CasADi virtual machine is used and this is said once;
-``$SYMROTOR_COMPILE=0`` (or :func:`compiling`) asks for the virtual machine.
+place. Without a C compiler the CasADi virtual machine is used and this is said once (a
+:class:`SymrotorWarning`); ``$SYMROTOR_COMPILE=0`` (or :func:`compiling`) asks for the
+virtual machine. A compiler that fails raises a :class:`symrotor.errors.SymrotorError` with
+the end of its messages; an interrupt (Ctrl-C, SIGTERM) kills the compiler processes, and
+no partial library reaches the cache.
 
 The cache lives in ``$SYMROTOR_CACHE``, else ``$XDG_CACHE_HOME/symrotor``, else
 ``~/.cache/symrotor``; never in the repository.
@@ -18,14 +21,22 @@ from __future__ import annotations
 import hashlib
 import os
 import shutil
+import signal
 import subprocess
-import sys
 import tempfile
 import time
+import warnings
 from contextlib import contextmanager
 from pathlib import Path
 
 import casadi as ca
+
+from .errors import OutputError, SymrotorError
+
+
+class SymrotorWarning(UserWarning):
+    """Something the user should know that does not stop the work (the CLI prints one line)."""
+
 
 #: Optimisation flag: -O1 runs the generated blade Functions about 2.5 times faster than -O0
 #: and 20 times faster than CasADi's virtual machine, and compiles each in 5-35 s
@@ -103,10 +114,10 @@ def generate_c(functions: list[ca.Function], directory: Path, filename: str) -> 
 
 
 def _no_compiler() -> dict:
-    """Say once that there is no compiler; the info of a library not built."""
+    """Say once that there is no compiler (a warning); the info of a library not built."""
     global _warned
     if not _warned:
-        print("symrotor: no C compiler found; using CasADi's virtual machine", file=sys.stderr)
+        warnings.warn("no C compiler found; using CasADi's virtual machine", SymrotorWarning, stacklevel=2)
         _warned = True
     return {"library": None, "cached": False, "generate_s": 0.0, "compile_s": 0.0}
 
@@ -123,7 +134,6 @@ def _libraries(jobs: dict, announce=None) -> dict[str, tuple[Path | None, dict]]
     if cc is None:
         return {label: (None, _no_compiler()) for label in jobs}
     directory = cache_dir()
-    directory.mkdir(parents=True, exist_ok=True)
     out, missing = {}, []
     for label, (name, key, _) in jobs.items():
         lib = directory / f"{name}-{key}.so"
@@ -132,6 +142,13 @@ def _libraries(jobs: dict, announce=None) -> dict[str, tuple[Path | None, dict]]
             missing.append(label)
     if not missing:
         return out
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        if not os.access(directory, os.W_OK | os.X_OK):
+            raise PermissionError(13, "Permission denied")
+    except OSError as exc:
+        raise OutputError(str(directory), f"the compiled-code cache cannot be written: {exc.strerror or exc} "
+                                          "(set $SYMROTOR_CACHE, or use --no-compiled)") from None
     with tempfile.TemporaryDirectory(dir=directory) as tmp:
         sources = {}
         for label in missing:
@@ -150,27 +167,56 @@ def _libraries(jobs: dict, announce=None) -> dict[str, tuple[Path | None, dict]]
 
 
 def _compile_all(cc: str, sources: dict[str, Path], out: dict) -> None:
-    """Compile every source concurrently (one process per core) and move each library into place."""
+    """Compile every source concurrently (one process per core) and move each library into place.
+
+    Raises
+    ------
+    SymrotorError
+        If the compiler fails, with the end of its messages.
+    """
     pending, running = list(sources), {}
     slots = max(1, os.cpu_count() or 1)
-    while pending or running:
-        while pending and len(running) < slots:
-            label = pending.pop(0)
-            target = sources[label].with_suffix(".so")
-            proc = subprocess.Popen([cc, *FLAGS, str(sources[label]), "-o", str(target)],
-                                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-            running[label] = (proc, target, time.perf_counter())
-        for label, (proc, target, t0) in list(running.items()):
-            if proc.poll() is None:
-                continue
-            _, err = proc.communicate()
-            if proc.returncode:
-                raise RuntimeError(f"the C compiler failed on {sources[label].name}: {err.decode()[-500:]}")
-            out[label][1]["compile_s"] = time.perf_counter() - t0
-            os.replace(target, out[label][0])  # atomic
-            del running[label]
-        if running:
-            time.sleep(0.05)
+    try:
+        while pending or running:
+            while pending and len(running) < slots:
+                label = pending.pop(0)
+                proc = _start_compiler(cc, sources[label])
+                running[label] = (proc, sources[label].with_suffix(".so"), time.perf_counter())
+            for label, (proc, target, t0) in list(running.items()):
+                if proc.poll() is None:
+                    continue
+                _, err = proc.communicate()
+                del running[label]
+                if proc.returncode:
+                    tail = err.decode(errors="replace").strip()[-500:]
+                    raise SymrotorError(f"the C compiler ({cc}) failed on {sources[label].name} "
+                                        f"(status {proc.returncode}): {tail or 'no message'}")
+                out[label][1]["compile_s"] = time.perf_counter() - t0
+                os.replace(target, out[label][0])  # atomic: a library is in the cache whole or not at all
+            if running:
+                time.sleep(0.05)
+    finally:  # an error or an interrupt: no compiler is left running
+        for proc, _, _ in running.values():
+            _kill_group(proc)
+
+
+def _kill_group(proc: subprocess.Popen) -> None:
+    """Kill a compiler and the processes it started (``gcc`` runs ``cc1`` and ``as``)."""
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except OSError:  # already gone
+        pass
+    proc.wait()
+
+
+def _start_compiler(cc: str, source: Path) -> subprocess.Popen:
+    """Start the compiler on one source; a missing compiler is a SymrotorError."""
+    try:
+        # Its own process group, so that an interrupt can stop the driver and its children.
+        return subprocess.Popen([cc, *FLAGS, str(source), "-o", str(source.with_suffix(".so"))],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+    except OSError as exc:
+        raise SymrotorError(f"the C compiler ({cc}) cannot be started: {exc.strerror or exc}") from None
 
 
 def _library(name: str, key: str, functions, announce=None) -> tuple[Path | None, dict]:

@@ -6,6 +6,8 @@ traceback.
 
 from __future__ import annotations
 
+import math
+
 
 class SymrotorError(Exception):
     """Base class of every error symrotor raises on purpose."""
@@ -33,6 +35,21 @@ class InputError(SymrotorError, ValueError):
         super().__init__(f"{where}: {problem}")
 
 
+class OutputError(InputError):
+    """An output cannot be written (a special file, no permission, no space, ...).
+
+    Parameters
+    ----------
+    path : str
+        The file or directory.
+    problem : str
+        What went wrong.
+    """
+
+    def __init__(self, path: str, problem: str) -> None:
+        super().__init__(path, "", problem)
+
+
 class ConvergenceError(SymrotorError, RuntimeError):
     """A solver stopped without meeting its tolerance.
 
@@ -51,3 +68,29 @@ class ConvergenceError(SymrotorError, RuntimeError):
         self.residual = residual
         msg = f"{what} did not converge: residual {residual:.3e}"
         super().__init__(msg + (f" ({detail})" if detail else ""))
+
+
+def iteration_failure(what: str, residuals: list, detail: str) -> ConvergenceError:
+    """The error of an iteration that stopped short: it diverged, or it ran out of iterations.
+
+    Parameters
+    ----------
+    what : str
+        The solve, as for :class:`ConvergenceError`.
+    residuals : list of float
+        The residual norm at each iterate, the starting one first.
+    detail : str
+        What to say when the iteration ran out (e.g. ``"30 Newton iterations"``).
+
+    Returns
+    -------
+    ConvergenceError
+        For a residual that turned non-finite: the last finite residual and the iteration
+        where the state turned non-finite; else the last residual and ``detail``.
+    """
+    if residuals and not math.isfinite(residuals[-1]):
+        finite = [r for r in residuals if math.isfinite(r)]
+        last = finite[-1] if finite else float("nan")
+        return ConvergenceError(what, last, f"diverged: non-finite at iteration {len(residuals) - 1}, "
+                                            "the residual above is the last finite one")
+    return ConvergenceError(what, residuals[-1] if residuals else float("nan"), detail)

@@ -49,11 +49,13 @@ def test_no_compiler_falls_back_to_the_virtual_machine(monkeypatch, capsys):
     monkeypatch.setattr(codegen, "compiler", lambda: None)
     monkeypatch.setattr(codegen, "_warned", False)
     toys = _toys()
-    out1, info = codegen.compiled_functions(toys, "k")
-    out2, _ = codegen.compiled_functions(toys, "k")
+    with pytest.warns(codegen.SymrotorWarning, match="no C compiler found") as record:
+        out1, info = codegen.compiled_functions(toys, "k")
+        out2, _ = codegen.compiled_functions(toys, "k")
+    assert len(record) == 1  # said once
     assert all(i["library"] is None for i in info.values())
     assert float(out1["second"]([0.0, 2.0])) == pytest.approx(1.0 - 2.0) and out2["second"].name() == "toy_g"
-    assert capsys.readouterr().err.count("no C compiler found") == 1
+    assert capsys.readouterr().err == ""  # the library prints nothing: the CLI shows warnings
 
 
 def test_compiled_function_prepares_only_when_it_builds(tmp_path, monkeypatch):
