@@ -15,7 +15,7 @@ Vocabulary shared by the solvers:
 * :func:`solve_momentum` -- the inflow of a thrust that itself depends on the inflow (the
   periodic response: a secant iteration, each evaluation a rotor solve);
 * :func:`momentum_inflow` -- the inflow of a given thrust (the quasi-static inflow of a
-  march: fixed-point steps).
+  march: Newton's method on the law, which converges in hover too).
 """
 
 from __future__ import annotations
@@ -23,19 +23,18 @@ from __future__ import annotations
 import math
 from typing import Callable
 
-from .errors import ConvergenceError
+from .errors import iteration_failure
 
 #: Inflow models of a case: momentum theory, or a fixed total inflow ratio.
 INFLOW_MODELS = ("momentum", "fixed")
 
-#: Fixed-point steps of the quasi-static inflow of a march, and the momentum residual
-#: (inflow-ratio units) they must reach. The steps are not cut short at the tolerance, so
-#: that the inflow is a smooth function of the instantaneous thrust along a march. Each step
-#: contracts the error by ``C_T lambda / (2 (mu^2 + lambda^2)^1.5) < 1``, which tends to 1 as
-#: mu and lambda become small: in the first half revolution of a sudden start at mu = 0.05
-#: the residual after 20 steps reaches 4e-8 (and the iteration does not converge in hover).
-QUASI_STATIC_STEPS = 20
-QUASI_STATIC_TOL = 1e-6
+#: Newton iterations allowed for the quasi-static inflow of a march, and the momentum
+#: residual (inflow-ratio units) they must reach. The fixed-point iteration
+#: ``lambda <- lambda - g(lambda)`` contracts the error only by
+#: ``C_T lambda / (2 (mu^2 + lambda^2)^1.5)``, which is 1 in hover (it never converges
+#: there); Newton's method converges quadratically from any positive start, in a few steps.
+QUASI_STATIC_ITERATIONS = 30
+QUASI_STATIC_TOL = 1e-10
 
 
 def momentum_residual(lam, mu, shaft_angle: float, ct):
@@ -102,28 +101,47 @@ def solve_momentum(thrust: Callable[[float], tuple], mu: float, shaft_angle: flo
             return lam, ct, result
         lams.append(lam)
         gs.append(g)
+        if not math.isfinite(g):
+            break
         if len(lams) == 1:
             lam = lam - g  # fixed-point step, then secant
         else:
             slope = (gs[-1] - gs[-2]) / (lams[-1] - lams[-2])
             lam = lams[-1] - gs[-1] / slope if slope != 0 else lams[-1] - gs[-1]
-    raise ConvergenceError("uniform inflow (momentum theory)", abs(gs[-1]), f"{max_iter} secant iterations")
+    raise iteration_failure("uniform inflow (momentum theory)", [abs(g) for g in gs], f"{max_iter} secant iterations")
 
 
-def momentum_inflow(ct: float, mu: float, shaft_angle: float, lam0: float, steps: int = QUASI_STATIC_STEPS,
+def momentum_slope(lam: float, mu: float, ct: float) -> float:
+    """``d/dlambda`` of :func:`momentum_residual`: ``1 + C_T lambda / (2 (mu^2 + lambda^2)^1.5)``."""
+    return 1.0 + ct * lam / (2.0 * (mu**2 + lam**2) ** 1.5)
+
+
+def momentum_inflow(ct: float, mu: float, shaft_angle: float, lam0: float, max_iter: int = QUASI_STATIC_ITERATIONS,
                     tol: float = QUASI_STATIC_TOL) -> float:
-    """The inflow of a given thrust coefficient by ``steps`` fixed-point steps from ``lam0``.
+    """The inflow of a given thrust coefficient: Newton's method on the momentum law from ``lam0``.
+
+    ``g(lambda) = lambda - mu tan(alpha_s) - C_T / (2 sqrt(mu^2 + lambda^2))`` with
+    ``g' = 1 + C_T lambda / (2 (mu^2 + lambda^2)^{3/2})`` (:func:`momentum_slope`); in hover
+    the root is ``sqrt(C_T / 2)``. In hover a start on the wrong side of zero (where ``g``
+    is singular) is moved to the hover root's side; without thrust the root is
+    ``mu tan(alpha_s)``.
 
     Raises
     ------
     ConvergenceError
-        If the momentum residual after the steps is not below ``tol`` (see
-        :data:`QUASI_STATIC_TOL`).
+        If the residual is not below ``tol`` after ``max_iter`` iterations, with the residual.
     """
-    lam = lam0
-    for _ in range(steps):
-        lam -= momentum_residual(lam, mu, shaft_angle, ct)
-    residual = abs(momentum_residual(lam, mu, shaft_angle, ct))
-    if not residual < tol:
-        raise ConvergenceError(f"quasi-static inflow at C_T = {ct:.4g}", residual, f"{steps} fixed-point steps")
+    if ct == 0:
+        return mu * math.tan(shaft_angle)
+    lam = lam0 if (mu != 0 or lam0 * ct > 0) else math.copysign(math.sqrt(abs(ct) / 2), ct)
+    residuals = []
+    for _ in range(max_iter + 1):
+        g = momentum_residual(lam, mu, shaft_angle, ct)
+        residuals.append(abs(g))
+        if not abs(g) >= tol:  # converged (or NaN, reported below)
+            break
+        lam -= g / momentum_slope(lam, mu, ct)
+    if not residuals[-1] < tol:
+        raise iteration_failure(f"quasi-static inflow at C_T = {ct:.4g}", residuals,
+                                f"{len(residuals) - 1} Newton iterations")
     return lam

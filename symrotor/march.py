@@ -28,17 +28,19 @@ call per blade.
 from __future__ import annotations
 
 import math
-import sys
 import time
 from dataclasses import dataclass, replace
 from functools import cached_property
+from typing import Callable
 
 import numpy as np
 
+from . import interrupts
 from .models import build_blade_model
 from .cases import Case
 from .codegen import cache_key, compile_default, compiled_function, shared_subexpressions
-from .errors import ConvergenceError
+from .conventions import MAX_COORDINATE
+from .errors import ConvergenceError, InputError
 from .gust import gust_components, hub_air_velocity, steady_flight
 from .harmonics import interpolate
 from .hubloads import fixed_frame, paper_components, root_components
@@ -48,6 +50,22 @@ from .radau import RadauIntegrator, RadauOptions, dense_output
 
 #: The integrators of :func:`march`.
 METHODS = ("implicit", "paper", "radau")
+#: The inflow during a march: held at its start value, or quasi-static momentum theory.
+INFLOW_MODES = ("fixed", "quasi_static")
+
+
+def check_march_case(case: Case) -> None:
+    """Refuse a case a march cannot run: a gust in hover, which moves with the air and never
+    reaches the rotor (its duration, length over flight speed, is infinite).
+
+    Raises
+    ------
+    InputError
+        Naming the case file's ``gust`` table.
+    """
+    if case.gust is not None and case.flight_speed == 0:
+        raise InputError(case.source, "gust", "a gust moves with the air and never reaches a hovering rotor "
+                                              "(flight.mu = 0); give mu > 0 or remove the gust")
 
 
 @dataclass(frozen=True)
@@ -74,7 +92,10 @@ class MarchResult:
     wall_time : float
         s, the march alone.
     stopped : str or None
-        Why the march stopped early (the message of the failure), None if it completed.
+        Why the march stopped early (the message of the failure, or ``"interrupted at t =
+        ..."``), None if it completed.
+    interrupted : bool
+        Whether it stopped on Ctrl-C or SIGTERM (it keeps the steps finished before).
     """
 
     t: np.ndarray
@@ -89,6 +110,7 @@ class MarchResult:
     newton_iterations: np.ndarray
     wall_time: float
     stopped: str | None
+    interrupted: bool = False
 
 
 class RotorMarch:
@@ -254,7 +276,8 @@ def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = 
     inflow : float
         Inflow ratio at the start (required).
     inflow_mode : str
-        ``"fixed"`` or ``"quasi_static"`` (:func:`symrotor.inflow.momentum_inflow` after each step).
+        ``"fixed"`` or ``"quasi_static"`` (:data:`INFLOW_MODES`; :func:`symrotor.inflow.momentum_inflow`
+        after each step).
     scheme : Scheme
     method : str
         ``"implicit"`` (Newmark or HHT), ``"paper"`` or ``"radau"`` (:data:`METHODS`).
@@ -262,8 +285,8 @@ def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = 
         Newton tolerance (residual infinity norm) and iteration cap (Newmark, HHT).
     gust_time_offset : float
         Time of the march start on the gust's clock, s.
-    progress : bool
-        Draw a progress bar on stderr.
+    progress : callable, optional
+        ``progress(done, total)`` every few steps (e.g. :meth:`symrotor.io.Progress.bar`).
     compiled : bool, optional
         Run the step (Newmark: the Newton update; Radau: the whole step loop) and the loads
         as compiled C code cached on disk (:mod:`symrotor.codegen`; built once per model
@@ -276,13 +299,23 @@ def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = 
     Returns
     -------
     MarchResult
-        On a failed step (or inflow) the march stops, keeps what it computed and says why in
-        ``stopped``.
+        On a failed step (or inflow), or on Ctrl-C or SIGTERM, the march stops, keeps the
+        steps it finished and says why in ``stopped`` (``interrupted`` on an interrupt).
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``method`` or ``inflow_mode``, or no ``inflow``.
+    InputError
+        For a case a march cannot run (:func:`check_march_case`).
     """
     if inflow is None:
         raise ValueError("march needs the starting inflow")
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, not {method!r}")
+    if inflow_mode not in INFLOW_MODES:
+        raise ValueError(f"inflow_mode must be one of {INFLOW_MODES}, not {inflow_mode!r}")
+    check_march_case(case)
     rm = RotorMarch(case, inflow, inflow_mode, gust_time_offset, compiled, announce)
     q = np.zeros((rm.nb, rm.n)) if start is None else np.array(start[0], float)
     v = np.zeros((rm.nb, rm.n)) if start is None else np.array(start[1], float)
@@ -295,9 +328,11 @@ def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = 
     lin = _linear_part(rm) if method == "paper" else None
     _ = rm.residual if method == "paper" else rm.update  # build (or load) before the clock starts
     t0 = time.perf_counter()
-    histories, stopped = _integrate(rm, q, v, h, steps, scheme, lin, tol, max_iter, progress)
+    with interrupts.recorded(terminate=False):  # Ctrl-C ends the march, keeping the steps finished
+        histories, stopped, interrupted = _integrate(rm, q, v, h, steps, scheme, lin, tol, max_iter, progress)
     wall = time.perf_counter() - t0
-    return _result(rm, histories, h, wall, stopped, equilibrium=scheme.alpha != 0 or method == "paper")
+    return _result(rm, histories, h, wall, stopped, equilibrium=scheme.alpha != 0 or method == "paper",
+                   interrupted=interrupted)
 
 
 _RADAU: dict = {}
@@ -312,7 +347,7 @@ def _radau_integrator(model, n_blades: int, options: RadauOptions, compiled: boo
 
 
 def _march_radau(rm: RotorMarch, q, v, revs: float, dpsi_deg: float, options: RadauOptions,
-                 progress: bool) -> MarchResult:
+                 progress: Callable[[int, int], None] | None) -> MarchResult:
     """The Radau route: steps of ``options.step_deg``, output every ``dpsi_deg``."""
     sub = max(1, int(round(options.step_deg / dpsi_deg)))
     if abs(sub * dpsi_deg - options.step_deg) > 1e-9:
@@ -321,56 +356,75 @@ def _march_radau(rm: RotorMarch, q, v, revs: float, dpsi_deg: float, options: Ra
     integrator = rm.radau(options)
     c = rm.case.controls
     a = rm.initial_acceleration(q, v, 0.0)
-    bar = (lambda done, total: _bar(done, total)) if progress else None
     t0 = time.perf_counter()
-    record = integrator.integrate(q, v, a, 0.0, -(-n_out // sub), (c.theta0, c.theta1c, c.theta1s), rm.radau_air(),
-                                  rm.p, rm.phase, bar, time_scale=1.0 / rm.rotor.omega)
+    with interrupts.recorded(terminate=False):  # Ctrl-C ends the march, keeping the steps finished
+        record = integrator.integrate(q, v, a, 0.0, -(-n_out // sub), (c.theta0, c.theta1c, c.theta1s), rm.radau_air(),
+                                      rm.p, rm.phase, progress, time_scale=1.0 / rm.rotor.omega)
     wall = time.perf_counter() - t0
-    if progress:
-        sys.stderr.write("\n")
     _, qs, vs = dense_output(record, sub)
     keep = min(n_out + 1, len(qs))
     histories = {"q": list(qs[:keep]), "v": list(vs[:keep]), "a": list(np.zeros_like(qs[:keep])),
                  "inflow": [rm.lam] * keep, "iterations": list(np.repeat(record.corrections.max(axis=1), sub)[:keep - 1])
                  if len(record.corrections) else []}
-    return _result(rm, histories, math.radians(dpsi_deg), wall, record.stopped, equilibrium=True)
+    return _result(rm, histories, math.radians(dpsi_deg), wall, record.stopped, equilibrium=True,
+                   interrupted=record.interrupted)
+
+
+def _step(rm: RotorMarch, state: tuple, tau: float, h: float, scheme: Scheme, lin, tol: float,
+          max_iter: int) -> tuple:
+    """One step of every blade from ``state = (q, v, a)`` at ``tau``: the new state and its
+    Newton iterations; the quasi-static inflow is updated after it.
+
+    Raises
+    ------
+    ConvergenceError
+        For a step (or inflow) that does not converge or a state that turns non-finite.
+    """
+    q, v, a = state
+    if lin is not None:
+        q, v, a = _paper_step(rm, lin, q, v, a, tau, h, scheme)
+        iterations = 0
+    else:
+        q, v, a, info = rm.step(q, v, a, tau, h, scheme, tol, max_iter)
+        iterations = info.iterations
+    if not np.all(np.abs(q) <= MAX_COORDINATE):  # NaN too
+        size = float(np.max(np.abs(q))) if np.all(np.isfinite(q)) else float("inf")
+        raise ConvergenceError(f"march at t = {(tau + h) / rm.rotor.omega:.4f} s", size,
+                               f"diverged: a coordinate beyond {MAX_COORDINATE:g} (the residual shown is its size)")
+    if rm.inflow_mode == "quasi_static":
+        rm.lam = _momentum_inflow(rm, q, v, a, tau + h)
+    return (q, v, a), iterations
 
 
 def _integrate(rm: RotorMarch, q, v, h: float, steps: int, scheme: Scheme, lin, tol: float, max_iter: int,
-               progress: bool) -> tuple[dict, str | None]:
-    """The steps of a march from ``(q, v)``: the states, inflows and Newton iterations, and why it stopped."""
+               progress: Callable[[int, int], None] | None) -> tuple[dict, str | None, bool]:
+    """The steps of a march from ``(q, v)``: the states, inflows and Newton iterations, why it
+    stopped early (a failed step, or an interrupt: the steps finished are kept) and whether it
+    was interrupted."""
     tau_to_t = 1.0 / rm.rotor.omega
-    a = rm.initial_acceleration(q, v, 0.0)
-    out = {"q": [q], "v": [v], "a": [a], "inflow": [rm.lam], "iterations": []}
-    stopped = None
+    state = (q, v, rm.initial_acceleration(q, v, 0.0))
+    out = {"q": [state[0]], "v": [state[1]], "a": [state[2]], "inflow": [rm.lam], "iterations": []}
     for k in range(steps):
-        tau = k * h
         try:
-            if lin is not None:
-                q, v, a = _paper_step(rm, lin, q, v, a, tau, h, scheme)
-                iterations = 0
-            else:
-                q, v, a, info = rm.step(q, v, a, tau, h, scheme, tol, max_iter)
-                iterations = info.iterations
-            if not np.all(np.isfinite(q)):
-                raise ConvergenceError(f"march at t = {(tau + h) * tau_to_t:.4f} s", float("inf"), "non-finite state")
-            if rm.inflow_mode == "quasi_static":
-                rm.lam = _momentum_inflow(rm, q, v, a, tau + h)
+            new, iterations = _step(rm, state, k * h, h, scheme, lin, tol, max_iter)
+            with interrupts.deferred():  # a step is recorded whole or not at all
+                state = new
+                out["iterations"].append(iterations)
+                for key, value in zip(("q", "v", "a", "inflow"), (*state, rm.lam)):
+                    out[key].append(value)
+            if progress and (k % 45 == 0 or k == steps - 1):
+                progress(k + 1, steps)
         except ConvergenceError as exc:
-            stopped = f"{exc} (step {k + 1} of {steps}, t = {(tau + h) * tau_to_t:.4f} s)"
-            break
-        out["iterations"].append(iterations)
-        for key, value in (("q", q), ("v", v), ("a", a), ("inflow", rm.lam)):
-            out[key].append(value)
-        if progress and (k % 45 == 0 or k == steps - 1):
-            _bar(k + 1, steps)
-    if progress:
-        sys.stderr.write("\n")
-    return out, stopped
+            return out, f"{exc} (step {k + 1} of {steps}, t = {(k + 1) * h * tau_to_t:.4f} s)", False
+        except KeyboardInterrupt:
+            done = len(out["iterations"])
+            rm.lam = out["inflow"][-1]  # the inflow of the last step finished
+            return out, f"interrupted at t = {done * h * tau_to_t:.4f} s (after step {done} of {steps})", True
+    return out, None, False
 
 
 def _result(rm: RotorMarch, histories: dict, h: float, wall: float, stopped: str | None,
-            equilibrium: bool) -> MarchResult:
+            equilibrium: bool, interrupted: bool = False) -> MarchResult:
     """The march's result: the histories with the root and hub loads along them."""
     n_t = len(histories["q"])
     psi = np.arange(n_t) * h
@@ -385,14 +439,8 @@ def _result(rm: RotorMarch, histories: dict, h: float, wall: float, stopped: str
     comps = [paper_components(force[:, m], moment[:, m]) for m in range(rm.nb)]
     hub = fixed_frame(comps, psi, rm.rotor.root_offset)
     return MarchResult(t=t, psi=psi, q=q, v=v, a=a, inflow=lams, force=force, moment=moment, hub=hub,
-                       newton_iterations=np.array(histories["iterations"]), wall_time=wall, stopped=stopped)
-
-
-def _bar(done: int, total: int) -> None:
-    width = 40
-    fill = int(width * done / total)
-    sys.stderr.write(f"\r  march [{'#' * fill}{'.' * (width - fill)}] {done}/{total} steps")
-    sys.stderr.flush()
+                       newton_iterations=np.array(histories["iterations"]), wall_time=wall, stopped=stopped,
+                       interrupted=interrupted)
 
 
 def _linear_part(rm: RotorMarch):

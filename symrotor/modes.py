@@ -16,11 +16,14 @@ from .models import build_blade_model
 from .blade_functions import BladeFunctions
 from .conventions import FIELDS
 from .discretisation import BladeDiscretisation
-from .errors import ConvergenceError
+from .errors import ConvergenceError, iteration_failure
 from .parameters import PARAMETER_NAMES
 from .rotordata import RotorData
 
 STILL_AIR = np.zeros(6)
+#: Real part of an eigenvalue (over Omega_ref) above which a mode grows: far above the
+#: round-off of the neutral modes in vacuum (about 1e-14).
+GROWTH_TOLERANCE = 1e-9
 
 
 def in_vacuum(p: np.ndarray) -> np.ndarray:
@@ -51,6 +54,15 @@ class Mode:
     frequency: float
     decay: float
     shares: dict
+
+    @property
+    def stability(self) -> str:
+        """``"stable"``; ``"divergent"``: a real eigenvalue > 0 (a negative stiffness, the
+        mode grows without oscillating, its frequency 0 means nothing); ``"unstable"``: an
+        oscillation that grows."""
+        if self.decay <= GROWTH_TOLERANCE:
+            return "stable"
+        return "divergent" if self.frequency == 0 else "unstable"
 
 
 def steady_deflection(
@@ -85,17 +97,21 @@ def steady_deflection(
     zero = np.zeros(n)
     pitch = [theta, 0.0, 0.0]
     p = in_vacuum(p)
-    res = np.inf
-    for _ in range(max_iter):
+    what = f"steady deflection at pitch {np.degrees(theta):.3g} deg"
+    residuals = []
+    for it in range(max_iter):
         r, k, _, _ = model.jacobians(q, zero, zero, pitch, 0.0, STILL_AIR, p)
         r = np.asarray(r).ravel()
-        res = np.max(np.abs(r))
-        if res < tol:
+        residuals.append(float(np.max(np.abs(r))))
+        if residuals[-1] < tol:
             return q
-        q = q - np.linalg.solve(np.asarray(k), r)
-    raise ConvergenceError(
-        f"steady deflection at pitch {np.degrees(theta):.3g} deg", res, f"{max_iter} Newton iterations"
-    )
+        if not np.isfinite(residuals[-1]):
+            break
+        try:
+            q = q - np.linalg.solve(np.asarray(k), r)
+        except np.linalg.LinAlgError:
+            raise ConvergenceError(what, residuals[-1], f"singular stiffness at Newton iteration {it}") from None
+    raise iteration_failure(what, residuals, f"{max_iter} Newton iterations")
 
 
 def linearise(model: BladeFunctions, p: np.ndarray, theta: float, q0: np.ndarray):
@@ -175,7 +191,8 @@ def natural_modes(model: BladeFunctions, p: np.ndarray, theta: float = 0.0) -> l
     modes = []
     for k in keep:
         shares = field_shares(model.disc, mass, vec[:n, k])
-        modes.append(Mode(dominant_field(shares), abs(lam[k].imag), lam[k].real, shares))
+        frequency = abs(lam[k].imag) if k not in real else 0.0
+        modes.append(Mode(dominant_field(shares), frequency, lam[k].real, shares))
     return sorted(modes, key=lambda m: m.frequency)
 
 

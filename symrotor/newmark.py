@@ -29,7 +29,7 @@ from typing import Callable
 import casadi as ca
 import numpy as np
 
-from .errors import ConvergenceError
+from .errors import iteration_failure
 
 
 @dataclass(frozen=True)
@@ -105,8 +105,7 @@ def newmark_step(fun: Callable, q: np.ndarray, v: np.ndarray, a: np.ndarray, t: 
             break
         jac = (1 + al) * (dq + g / (b * h) * dv) + da / (b * h * h)
         q_new = q_new - np.linalg.solve(jac, r[..., None])[..., 0]
-    raise ConvergenceError(f"Newmark step at t = {t + h:.6g}", residuals[-1],
-                           f"{len(residuals) - 1} Newton iterations")
+    raise iteration_failure(f"Newmark step at t = {t + h:.6g}", residuals, f"{len(residuals) - 1} Newton iterations")
 
 
 def newmark_relations(q_new, q, v, a, coef):
@@ -183,6 +182,6 @@ def newmark_step_update(update: Callable, q: np.ndarray, v: np.ndarray, a: np.nd
             break
         q_next, _, r_next = update(q_new, q, v, a)
     if not residuals[-1] < tol:
-        raise ConvergenceError("Newmark step", residuals[-1], f"{len(residuals) - 1} Newton iterations")
+        raise iteration_failure("Newmark step", residuals, f"{len(residuals) - 1} Newton iterations")
     v_new, a_new, _, _ = newmark_relations(q_new, q, v, a, coef)
     return q_new, v_new, a_new, StepInfo(len(residuals) - 1, residuals)

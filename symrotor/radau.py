@@ -34,7 +34,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from . import interrupts
 from .cases import swashplate_pitch
+from .conventions import MAX_COORDINATE
 from .codegen import cache_key, compiled_function, shared_subexpressions
 from .gust import one_minus_cos
 
@@ -232,6 +234,8 @@ class RadauRecord:
         (n_steps, n_blades) simplified-Newton corrections each step took.
     stopped : str or None
         Why the integration stopped early, None if it completed.
+    interrupted : bool
+        Whether it stopped on Ctrl-C or SIGTERM (the blocks of steps finished are kept).
     """
 
     tau: np.ndarray
@@ -242,6 +246,7 @@ class RadauRecord:
     residual: np.ndarray
     corrections: np.ndarray
     stopped: str | None = None
+    interrupted: bool = False
 
 
 class RadauIntegrator:
@@ -294,50 +299,62 @@ class RadauIntegrator:
             ``progress(done, total)`` after every call.
         time_scale : float
             Seconds per unit tau, for the message of a step that fails.
+
+        Returns
+        -------
+        RadauRecord
+            On a step that fails, or on Ctrl-C or SIGTERM (between two generated blocks of
+            steps), with the steps finished before and why it stopped.
         """
         opt, nb, n = self.options, self.nb, self.n
         h = math.radians(opt.step_deg)
         per = opt.steps_per_call
         x = np.stack([np.concatenate([q0[m], v0[m], np.tile(a0[m], 4), [tau0, h, phases[m]], controls, air,
                                       params[:, m]]) for m in range(nb)], axis=1)
-        qs, vs, sq, sv, res, its = [q0], [v0], [], [], [], []
-        stopped, done = None, 0
-        while done < n_steps:
-            xs, info = (np.asarray(o) for o in self.block(x))
-            last = [m * (per // opt.jacobian_every) + per // opt.jacobian_every - 1 for m in range(nb)]
-            info = info.reshape(info.shape[0], nb, per)  # rows, blade, step
-            take = min(per, n_steps - done)
-            for k in range(take):
-                r, used = info[0, :, k], info[1, :, k]
-                stq = info[2:2 + 3 * n, :, k].reshape(n, 3, nb, order="F").transpose(2, 0, 1)
-                stv = info[2 + 3 * n:2 + 6 * n, :, k].reshape(n, 3, nb, order="F").transpose(2, 0, 1)
-                finite = np.isfinite(r) & np.all(np.isfinite(stq), axis=(1, 2))
-                bad = ~finite | (r > opt.tol)
-                if bad.any():
-                    m = int(np.argmax(bad))
-                    where = f"Radau step {done + k + 1} of {n_steps} (t = {(tau0 + (done + k + 1) * h) * time_scale:.4f} s)"
-                    stopped = (f"{where}: non-finite state of blade {m + 1}" if not finite[m] else
-                               f"{where} did not converge: stage residual {r[m]:.3e} of blade {m + 1} after "
-                               f"{opt.corrections} corrections (accepted: {opt.tol:g})")
-                    break
-                res.append(r)
-                its.append(used)
-                sq.append(stq)
-                sv.append(stv)
-                qs.append(stq[:, :, 2])
-                vs.append(stv[:, :, 2])
-            if stopped:
-                break
-            done += take
-            x = xs[:, last]
-            if progress:
-                progress(done, n_steps)
-        nstep = len(res)
-        shape = (0, nb, n, 3)
-        return RadauRecord(tau=tau0 + h * np.arange(nstep + 1), q=np.array(qs), v=np.array(vs),
-                           stage_q=np.array(sq) if sq else np.zeros(shape), stage_v=np.array(sv) if sv else np.zeros(shape),
-                           residual=np.array(res) if res else np.zeros((0, nb)),
-                           corrections=np.array(its) if its else np.zeros((0, nb)), stopped=stopped)
+        out = {"q": [q0], "v": [v0], "stage_q": [], "stage_v": [], "residual": [], "corrections": []}
+        stopped, done, interrupted = None, 0, False
+        while done < n_steps and stopped is None:
+            try:
+                xs, info = (np.asarray(o) for o in self.block(x))
+                with interrupts.deferred():  # a block of steps is recorded whole or not at all
+                    take = min(per, n_steps - done)
+                    stopped = self._record(info, take, done, n_steps, (tau0, h, time_scale), out)
+                    done += take
+                    x = xs[:, [m * (per // opt.jacobian_every) + per // opt.jacobian_every - 1 for m in range(nb)]]
+                if progress and stopped is None:
+                    progress(done, n_steps)
+            except KeyboardInterrupt:
+                finished = len(out["residual"])
+                stopped = f"interrupted at t = {(tau0 + finished * h) * time_scale:.4f} s (after step {finished} of {n_steps})"
+                interrupted = True
+        nstep = len(out["residual"])
+        empty = {"stage_q": (0, nb, n, 3), "stage_v": (0, nb, n, 3), "residual": (0, nb), "corrections": (0, nb)}
+        arrays = {k: np.array(v) if v else np.zeros(empty[k]) for k, v in out.items()}
+        return RadauRecord(tau=tau0 + h * np.arange(nstep + 1), stopped=stopped, interrupted=interrupted, **arrays)
+
+    def _record(self, info: np.ndarray, take: int, first: int, n_steps: int, clock: tuple, out: dict) -> str | None:
+        """Append the first ``take`` steps of a block's ``info`` to ``out``; stop at a step that
+        failed and say why (``clock = (tau0, h, seconds per tau)`` for the message)."""
+        opt, nb, n = self.options, self.nb, self.n
+        tau0, h, time_scale = clock
+        info = info.reshape(info.shape[0], nb, opt.steps_per_call)  # rows, blade, step
+        for k in range(take):
+            r, used = info[0, :, k], info[1, :, k]
+            stq = info[2:2 + 3 * n, :, k].reshape(n, 3, nb, order="F").transpose(2, 0, 1)
+            stv = info[2 + 3 * n:2 + 6 * n, :, k].reshape(n, 3, nb, order="F").transpose(2, 0, 1)
+            finite = np.isfinite(r) & np.all(np.abs(stq) <= MAX_COORDINATE, axis=(1, 2))  # NaN is not
+            bad = ~finite | (r > opt.tol)
+            if bad.any():
+                m = int(np.argmax(bad))
+                where = f"Radau step {first + k + 1} of {n_steps} (t = {(tau0 + (first + k + 1) * h) * time_scale:.4f} s)"
+                return (f"{where}: non-finite or diverged state of blade {m + 1} (a coordinate beyond "
+                        f"{MAX_COORDINATE:g})" if not finite[m] else
+                        f"{where} did not converge: stage residual {r[m]:.3e} of blade {m + 1} after "
+                        f"{opt.corrections} corrections (accepted: {opt.tol:g})")
+            for key, value in zip(("residual", "corrections", "stage_q", "stage_v", "q", "v"),
+                                  (r, used, stq, stv, stq[:, :, 2], stv[:, :, 2])):
+                out[key].append(value)
+        return None
 
 
 def dense_output(record: RadauRecord, every: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

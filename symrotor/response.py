@@ -25,7 +25,7 @@ from .models import build_blade_model
 from .blade_functions import BladeFunctions
 from .cases import Case
 from .codegen import compile_default
-from .errors import ConvergenceError
+from .errors import ConvergenceError, iteration_failure
 from .gust import steady_flight
 from .harmonics import collocation_points, differentiation_matrix, padded_harmonics
 from .hubloads import contributions, hub_harmonics, mean_hub_loads, paper_components
@@ -196,21 +196,31 @@ def solve_blade(model: BladeFunctions, p: np.ndarray, pitch: np.ndarray, flight:
     jac_fun = _mapped(model, k, compile_default())[0]
     assemble = collocation_jacobian(n, n_harmonics, spin)
     q = np.zeros((k, n)) if q0 is None else np.array(q0, dtype=float)
-    res = np.inf
+    residuals = []
     for it in range(max_iter + 1):
         qd, qdd = spin * d @ q, spin**2 * d2 @ q
         r, a, b, c = (np.asarray(x) for x in jac_fun(q.T, qd.T, qdd.T, pitch.T, psi, flight.T, p))
         r = r.T.ravel()
-        res = float(np.max(np.abs(r)))
-        if not np.isfinite(res):
+        residuals.append(float(np.max(np.abs(r))))
+        if not np.isfinite(residuals[-1]):
             break
-        if res < tol:
-            return q, it, res
+        if residuals[-1] < tol:
+            return q, it, residuals[-1]
         if it == max_iter:
             break
-        step = np.linalg.solve(np.asarray(assemble(a, b, c)), r)
+        step = _solve(np.asarray(assemble(a, b, c)), r)
+        if step is None:
+            raise ConvergenceError("periodic blade response", residuals[-1], f"singular Jacobian at Newton iteration {it}")
         q = q - step.reshape(k, n)
-    raise ConvergenceError("periodic blade response", res, f"{max_iter} Newton iterations, H = {n_harmonics}")
+    raise iteration_failure("periodic blade response", residuals, f"{max_iter} Newton iterations, H = {n_harmonics}")
+
+
+def _solve(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray | None:
+    """``matrix^-1 rhs``, or None for a singular matrix."""
+    try:
+        return np.linalg.solve(matrix, rhs)
+    except np.linalg.LinAlgError:
+        return None
 
 
 def _blade_response(model, p, pitch, flight, h, q, it, res, rotor) -> BladeResponse:

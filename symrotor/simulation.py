@@ -12,10 +12,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
 from .cases import Case
 from .io import Progress
-from .march import MarchResult, march, periodic_start
+from .march import MarchResult, check_march_case, march, periodic_start
 from .response import RotorResponse, solve_periodic
 from .state import load_state
 from .trim import solve_trim
@@ -92,8 +93,8 @@ def saved_start(case: Case, path: str | Path) -> MarchStart:
 
 
 def simulate(case: Case, revs: float, dpsi_deg: float = 2.0, start: str = "rest", state: str | Path | None = None,
-             trim_case: Case | None = None, progress: Progress | None = None, progress_bar: bool = False,
-             **options) -> Simulation:
+             trim_case: Case | None = None, progress: Progress | None = None,
+             progress_bar: bool | Callable[[int, int], None] = False, **options) -> Simulation:
     """March ``case`` for ``revs`` revolutions from the start asked for.
 
     Parameters
@@ -111,12 +112,25 @@ def simulate(case: Case, revs: float, dpsi_deg: float = 2.0, start: str = "rest"
         For ``"trim"``: whose targets to trim to (:func:`trimmed_start`).
     progress : Progress, optional
         Announces the stages.
-    progress_bar : bool
-        Draw the march's progress bar on stderr.
+    progress_bar : bool or callable
+        The march's ``progress(done, total)`` callback (e.g. :meth:`symrotor.io.Progress.bar`),
+        or True for a bar on stderr when it is a terminal.
     **options
         Passed to :func:`symrotor.march.march` (inflow_mode, scheme, method,
         gust_time_offset, compiled, ...).
+
+    Raises
+    ------
+    ValueError
+        For a ``start`` not in :data:`STARTS`.
+    InputError
+        For a case a march cannot run (:func:`symrotor.march.check_march_case`), before
+        any work.
     """
+    if start not in STARTS:
+        raise ValueError(f"start must be one of {STARTS}, not {start!r}")
+    check_march_case(case)
+    bar = Progress(True) if progress_bar is True else None
     if state is not None:
         begin = saved_start(case, state)
     elif start == "trim":
@@ -125,5 +139,10 @@ def simulate(case: Case, revs: float, dpsi_deg: float = 2.0, start: str = "rest"
         begin = rest_start(case, progress)
     if progress is not None:
         progress.stage(f"marching {revs:g} revolutions in {dpsi_deg:g} deg steps")
-    result = march(begin.case, revs, dpsi_deg, start=begin.state, inflow=begin.inflow, progress=progress_bar, **options)
+    callback = bar.bar if bar is not None else progress_bar or None
+    try:
+        result = march(begin.case, revs, dpsi_deg, start=begin.state, inflow=begin.inflow, progress=callback, **options)
+    finally:
+        if bar is not None:
+            bar.close()
     return Simulation(begin, result)

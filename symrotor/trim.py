@@ -30,8 +30,9 @@ from dataclasses import dataclass, replace
 import casadi as ca
 import numpy as np
 
+from . import interrupts
 from .models import build_blade_model
-from .cases import Case, Controls, pitch_jacobian, swashplate_pitch
+from .cases import CONTROL_FIELDS, INFLOW_FIELDS, Case, Controls, pitch_jacobian, swashplate_pitch
 from .codegen import compile_default, compiling
 from .conventions import G0
 from .errors import ConvergenceError
@@ -63,6 +64,60 @@ START_INFLOW = 0.05
 #: Tolerances: IPOPT's, and the constraint violation a trim must reach to count as converged.
 IPOPT_TOL = 1e-10
 SUCCESS_VIOLATION = 1e-8
+#: Wall time the solves of one trim may take, s (continuation included): a trim of the
+#: shipped rotor takes about 1 s on CasADi's virtual machine, an impossible target would
+#: run on for minutes.
+TIME_LIMIT = 45.0
+#: Bounds of the unknowns: the controls and the inflow within the ranges a case file
+#: accepts (a trim beyond them is a wrong answer), rad and inflow ratio.
+CONTROL_BOUNDS = {name: tuple(math.radians(getattr(CONTROL_FIELDS[f"{name}_deg"], end)) for end in ("low", "high"))
+                  for name in CONTROL_NAMES}
+INFLOW_BOUNDS = (INFLOW_FIELDS["lambda"].low, INFLOW_FIELDS["lambda"].high)
+#: A control closer than this to its bound (rad) is at the bound: the targets need more.
+BOUND_TOLERANCE = 1e-6
+
+
+class IterationWatch(ca.Callback):
+    """IPOPT's iteration callback: stop IPOPT (status ``User_Requested_Stop``) on an interrupt
+    or past a deadline.
+
+    CasADi's own Ctrl-C check inside IPOPT's function evaluations swallows the interrupt
+    (:mod:`symrotor.interrupts`); this callback runs Python once per iteration, where the
+    pending signal is delivered or found recorded. ``reason`` says why it stopped.
+    """
+
+    def __init__(self, n_x: int, n_g: int, n_p: int) -> None:
+        ca.Callback.__init__(self)
+        self.sizes = {"x": n_x, "lam_x": n_x, "g": n_g, "lam_g": n_g, "f": 1, "lam_p": n_p}
+        self.deadline = math.inf
+        self.reason: str | None = None
+        self.construct("trim_iteration_watch", {})
+
+    def get_n_in(self) -> int:
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self) -> int:
+        return 1
+
+    def get_name_in(self, i: int) -> str:
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i: int) -> str:
+        return "stop"
+
+    def get_sparsity_in(self, i: int):
+        return ca.Sparsity.dense(self.sizes.get(ca.nlpsol_out(i), 0), 1)
+
+    def eval(self, arg):
+        try:
+            if interrupts.pending() is not None:
+                self.reason = "interrupted"
+            elif time.perf_counter() > self.deadline:
+                self.reason = "time limit"
+            return [1 if self.reason else 0]
+        except KeyboardInterrupt:  # delivered here: recorded by the handler of symrotor.interrupts
+            self.reason = "interrupted"
+            return [1]
 
 
 @dataclass(frozen=True)
@@ -184,13 +239,16 @@ class TrimProblem:
         Receives one-line progress messages of code generation.
     max_iter : int
         IPOPT iteration cap.
+    time_limit : float
+        Wall time the solves may take in all, s (from :meth:`start_clock`).
     """
 
     def __init__(self, case: Case, spec: TrimSpec, harmonics: int | None = None,
-                 compiled: bool | None = None, announce=None, max_iter: int = 200) -> None:
+                 compiled: bool | None = None, announce=None, max_iter: int = 200,
+                 time_limit: float = TIME_LIMIT) -> None:
         spec.check(case.source)
         self.case, self.spec = case, spec
-        self.max_iter = max_iter
+        self.max_iter, self.time_limit = max_iter, time_limit
         self.h = case.harmonics if harmonics is None else harmonics
         self.compiled = compile_default() if compiled is None else compiled
         self.announce = announce
@@ -218,10 +276,21 @@ class TrimProblem:
         self.outputs = self._output_function(totals, x, mu)
         self.n_g, self.n_x = g.shape[0], x.shape[0]
         self.n_q = self.unknowns.per_blade
+        self.watch = IterationWatch(self.n_x, self.n_g, 1)
         self._opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": IPOPT_TOL, "show_eval_warnings": False,
                       "ipopt.constr_viol_tol": IPOPT_TOL, "ipopt.max_iter": self.max_iter,
-                      "ipopt.hessian_approximation": "limited-memory", "ipopt.sb": "yes"}
+                      "ipopt.hessian_approximation": "limited-memory", "ipopt.sb": "yes",
+                      "iteration_callback": self.watch}
         self.solver = ca.nlpsol("trim", "ipopt", {"x": xs, "p": mus, "f": obj * OBJECTIVE_FACTOR, "g": g}, self._opts)
+        self.lbx, self.ubx = self._bounds()
+
+    def _bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper bounds of ``x``: the controls and the inflow (:data:`CONTROL_BOUNDS`)."""
+        low, high = np.full(self.n_x, -np.inf), np.full(self.n_x, np.inf)
+        c = self.unknowns.controls
+        low[c], high[c] = np.array([CONTROL_BOUNDS[name] for name in CONTROL_NAMES]).T
+        low[self.unknowns.inflow], high[self.unknowns.inflow] = INFLOW_BOUNDS
+        return low, high
 
     def _collocation(self, model, x, qs: list, mu, ctrl, lam) -> tuple[ca.Function, list]:
         """The blade residuals at every collocation azimuth as a Function of ``(x, mu)`` with its
@@ -335,18 +404,44 @@ class TrimProblem:
                                                       totals["beta1c"], totals["beta1s"]])
 
     # -- solving -------------------------------------------------------------------
+    def start_clock(self) -> None:
+        """Start the time limit of the solves that follow."""
+        self.watch.deadline = time.perf_counter() + self.time_limit
+
     def solve(self, mu: float, x0: np.ndarray | None = None) -> tuple[np.ndarray, dict]:
-        """Solve at advance ratio ``mu`` from ``x0`` (zero controls and deflection by default)."""
+        """Solve at advance ratio ``mu`` from ``x0`` (zero controls and deflection by default).
+
+        Raises
+        ------
+        KeyboardInterrupt
+            If interrupted (the IPOPT run stops at its next iteration).
+        """
         x0 = np.zeros(self.n_x) if x0 is None else x0
         if x0[self.unknowns.inflow] == 0:
             x0 = x0.copy()
             x0[self.unknowns.inflow] = START_INFLOW
-        sol = self.solver(x0=x0, p=mu, lbg=0, ubg=0)
+        self.watch.reason = None
+        # Deferred: a signal inside IPOPT is only recorded (raised inside CasADi's own check it
+        # would be swallowed, with a warning); the callback stops IPOPT and it is raised here.
+        with interrupts.deferred():
+            sol = self.solver(x0=x0, p=mu, lbg=0, ubg=0, lbx=self.lbx, ubx=self.ubx)
+        interrupts.check()
         stats = self.solver.stats()
         x = np.asarray(sol["x"]).ravel()
         viol = float(np.max(np.abs(np.asarray(sol["g"]))))
-        return x, {"iterations": stats["iter_count"], "status": stats["return_status"], "violation": viol,
+        status = "time limit" if self.watch.reason == "time limit" else stats["return_status"]
+        return x, {"iterations": stats["iter_count"], "status": status, "violation": viol,
                    "success": stats["success"] and viol < SUCCESS_VIOLATION}
+
+    def at_bounds(self, x: np.ndarray) -> list[str]:
+        """The free controls of ``x`` at one of their bounds, in words (e.g. ``"theta0 = 30 deg (upper bound)"``)."""
+        out = []
+        for j, name in enumerate(CONTROL_NAMES):
+            value = x[self.unknowns.controls][j]
+            for end, bound in zip(("lower", "upper"), CONTROL_BOUNDS[name]):
+                if name not in self.spec.fixed and abs(value - bound) < BOUND_TOLERANCE:
+                    out.append(f"{name} = {math.degrees(bound):g} deg ({end} bound)")
+        return out
 
     def controls(self, x: np.ndarray) -> Controls:
         """The controls of a solution ``x``."""
@@ -365,11 +460,15 @@ class TrimProblem:
 
 
 def _solve_with_continuation(problem: TrimProblem, mu: float, progress: Progress) -> tuple[np.ndarray, dict, int]:
-    """Solve from zero at ``mu``; on failure continue in mu from a third of it."""
+    """Solve from zero at ``mu``; on failure continue in mu from a third of it (not after the
+    time limit). Returns the last solution, its info and the iterations in all; on failure
+    ``x`` is the solution at ``mu`` with the least constraint violation."""
     progress.stage(f"IPOPT from zero controls at mu = {mu:g}")
+    problem.start_clock()
     x, info = problem.solve(mu)
     iterations = info["iterations"]
-    if not info["success"]:
+    best = (x, info)
+    if not info["success"] and info["status"] != "time limit":
         x = None
         for frac in (1 / 3, 2 / 3, 1.0):
             progress.stage(f"continuation: mu = {frac * mu:.4f}")
@@ -377,11 +476,32 @@ def _solve_with_continuation(problem: TrimProblem, mu: float, progress: Progress
             iterations += info["iterations"]
             if not info["success"]:
                 break
+        if frac == 1.0 and info["violation"] < best[1]["violation"]:
+            best = (x, info)
+    if not info["success"]:
+        x, info = best[0], {**best[1], "status": info["status"]}
     return x, info, iterations
 
 
+def _failure(problem: TrimProblem, x: np.ndarray, info: dict, iterations: int, elapsed: float) -> ConvergenceError:
+    """Why a trim failed: IPOPT's status, the residual, the best controls and any control at its bound."""
+    status = (f"the time limit of {problem.time_limit:g} s" if info["status"] == "time limit"
+              else f"IPOPT status {info['status']}")
+    ctrl = problem.controls(x)
+    best = ", ".join(f"{name} {math.degrees(getattr(ctrl, name)):.3f}" for name in CONTROL_NAMES)
+    bounds = problem.at_bounds(x)
+    if info["success"]:  # converged onto a bound: the targets need a control beyond it
+        return ConvergenceError("trim", info["violation"],
+                                f"IPOPT converged onto a bound of the range a case file accepts: the targets need "
+                                f"{' and '.join(bounds)} or beyond; controls {best} deg")
+    detail = (f"{status} after {iterations} iterations in {elapsed:.1f} s; best controls {best} deg"
+              + (f", at the range a case file accepts: {', '.join(bounds)}" if bounds else ""))
+    return ConvergenceError("trim", info["violation"], detail)
+
+
 def solve_trim(case: Case, spec: TrimSpec, progress: Progress | None = None,
-               harmonics: int | None = None, compiled: bool | None = None, max_iter: int = 200) -> TrimResult:
+               harmonics: int | None = None, compiled: bool | None = None, max_iter: int = 200,
+               time_limit: float = TIME_LIMIT) -> TrimResult:
     """Trim the rotor of ``case`` to ``spec`` from zero controls and zero deflection.
 
     The blade Functions of the NLP run as compiled C code unless ``compiled`` is False
@@ -389,21 +509,27 @@ def solve_trim(case: Case, spec: TrimSpec, progress: Progress | None = None,
     builds it once, in well under a minute, and later runs load it from the cache.
 
     If IPOPT fails from zero at the case's advance ratio, the trim is continued in mu
-    from a third of it.
+    from a third of it. The controls stay within the ranges a case file accepts
+    (:data:`CONTROL_BOUNDS`); a solution with a free control at its bound is a failure.
 
     Raises
     ------
     ConvergenceError
-        With the IPOPT status and the constraint violation.
+        With the IPOPT status (or the time limit), the constraint violation, the best
+        controls found and any control at its bound; within ``time_limit`` seconds of solving.
+    KeyboardInterrupt
+        On Ctrl-C (or :class:`symrotor.interrupts.Terminated` on SIGTERM), promptly, also
+        from inside IPOPT.
     """
     progress = progress or Progress(False)
-    progress.stage("building the trim NLP")
-    problem = TrimProblem(case, spec, harmonics, compiled, progress.stage, max_iter)
-    t0 = time.perf_counter()
-    x, info, iterations = _solve_with_continuation(problem, case.mu, progress)
+    with interrupts.recorded(terminate=False):
+        progress.stage("building the trim NLP")
+        problem = TrimProblem(case, spec, harmonics, compiled, progress.stage, max_iter, time_limit)
+        t0 = time.perf_counter()
+        x, info, iterations = _solve_with_continuation(problem, case.mu, progress)
     solve_time = time.perf_counter() - t0
-    if not info["success"]:
-        raise ConvergenceError("trim", info["violation"], f"IPOPT status {info['status']}")
+    if not info["success"] or problem.at_bounds(x):
+        raise _failure(problem, x, info, iterations, solve_time)
     ctrl, lam = problem.controls(x), float(x[problem.unknowns.inflow])
     trimmed = replace(case.replace_controls(ctrl), inflow_model="fixed", fixed_inflow=lam, harmonics=problem.h)
     with compiling(problem.compiled):

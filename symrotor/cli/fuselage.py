@@ -7,9 +7,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..fe.analysis import FuselageSurvey, fuselage_survey
+from ..fe import nastran
+from ..fe.analysis import SWEEP_HZ, FuselageSurvey, fuselage_survey
 from ..fe.model import DIRECTIONS, FuselageModel, load_fuselage
-from .harness import Field, JsonResult, Progress, argument
+from ..io import FIGURE_SUFFIXES
+from .harness import Field, JsonResult, Output, Progress, argument, option
 
 NAME = "fuselage"
 HELP = "fuselage FE model: masses, natural frequencies, FRF, Nastran export"
@@ -21,14 +23,24 @@ DEFAULT_SWEEP = "port:z,hub:z"
 PLOT_ROTOR_SPEED = 44.4
 
 
+#: The output options, checked before the work starts.
+OUTPUTS = {"plot": Output("file", FIGURE_SUFFIXES), "export_bdf": Output("file", (".bdf", ".dat", ".nas"))}
+#: The modes reported: the six rigid-body modes and at least one elastic mode (at most the
+#: model's DOFs not held by a support, checked once the model is read).
+MODES = Field(int, "", 7, 100000)
+
+
 def add_arguments(p) -> None:
     p.add_argument("model", help="fuselage file (TOML)")
-    p.add_argument("--modes", type=int, default=30, help="number of modes, rigid-body modes included (default 30)")
+    p.add_argument("--modes", type=option(MODES), default=30,
+                   help="number of modes, rigid-body modes included (default 30)")
     p.add_argument("--frf", default=None, metavar="OUT:DIR,IN:DIR",
                    help="accelerance sweep 0-60 Hz, e.g. port:z,hub:z (DIR one of x y z rx ry rz)")
-    p.add_argument("--damping", type=float, default=0.0, help="modal damping ratio of the FRF (default 0)")
-    p.add_argument("--plot", default=None, help="write the FRF magnitude (log scale) as PNG")
-    p.add_argument("--export-bdf", default=None, help="write the model as a Nastran SOL 103 bulk data file")
+    p.add_argument("--damping", type=option(Field(float, "", 0.0, 1.0)), default=0.0,
+                   help="modal damping ratio of the FRF (default 0)")
+    p.add_argument("--plot", default=None, help="write the FRF magnitude (log scale) as PNG (or .pdf, .svg)")
+    p.add_argument("--export-bdf", default=None,
+                   help="write the model as a Nastran SOL 103 bulk data file (.bdf, .dat or .nas)")
 
 
 @dataclass(frozen=True)
@@ -77,7 +89,7 @@ class FuselageOutput(JsonResult):
         model, modes = survey.dynamics.model, survey.dynamics.modes
         groups = model.group_masses()
         f = modes.frequencies_hz
-        below = int(np.sum((f > 0) & (f < 60))) if len(f) > 6 else None
+        below = elastic_modes_below(f, modes.n_rigid, SWEEP_HZ[-1], len(survey.dynamics.active))
         frf = None
         if survey.sweep is not None:
             s = survey.sweep
@@ -88,6 +100,15 @@ class FuselageOutput(JsonResult):
         return cls(model_file, model.n_nodes, len(model.elements), model.n_dof,
                    Masses(sum(groups.values()), groups), modes.n_rigid, f.tolist(), below,
                    {k: model.node_names[v] for k, v in model.points.items()}, frf, plot, bdf)
+
+
+def elastic_modes_below(frequencies_hz: np.ndarray, n_rigid: int, limit_hz: float, n_dof: int) -> int | None:
+    """How many elastic modes lie below ``limit_hz``, or None if the modes computed stop short
+    of it (the count would miss the modes not computed) and are not all the model has."""
+    elastic = frequencies_hz[n_rigid:]
+    if len(frequencies_hz) < n_dof and (len(elastic) == 0 or elastic[-1] < limit_hz):
+        return None
+    return int(np.sum(elastic < limit_hz))
 
 
 def sweep_pair(model: FuselageModel, text: str) -> tuple:
@@ -115,9 +136,12 @@ def sweep_pair(model: FuselageModel, text: str) -> tuple:
 
 
 def run(args, progress: Progress) -> FuselageOutput:
+    if args.export_bdf and not nastran.available():
+        raise InputError("argument", "--export-bdf", nastran.NEEDS_PYNASTRAN)
     model = load_fuselage(args.model)
-    count = argument("--modes", args.modes, Field(int, "", 7, model.n_dof))
-    zeta = argument("--damping", args.damping, Field(float, "", 0.0, 1.0))
+    free = len(model.active_dofs())  # the modes there are: one per DOF not held by a support
+    count = argument("--modes", args.modes, Field(int, "", min(MODES.low, free), free))
+    zeta = args.damping
     text = args.frf or (DEFAULT_SWEEP if args.plot else None)
     pair = sweep_pair(model, text) if text else None
     progress.stage(f"{len(model.elements)} elements, {model.n_dof} DOFs: {count} natural modes"
@@ -130,9 +154,7 @@ def run(args, progress: Progress) -> FuselageOutput:
         frf_plot(s.frequency_hz, np.abs(s.response), args.plot, f"accelerance {text} ({model.source})", s.unit,
                  PLOT_ROTOR_SPEED)
     if args.export_bdf:
-        from ..fe.nastran import export_bdf
-
-        export_bdf(model, args.export_bdf, n_modes=len(survey.dynamics.modes.omega))
+        nastran.export_bdf(model, args.export_bdf, n_modes=len(survey.dynamics.modes.omega))
     return FuselageOutput.of(args.model, survey, text, args.plot or None, args.export_bdf or None)
 
 
@@ -146,6 +168,9 @@ def show(out: FuselageOutput) -> None:
         print("  " + "".join(f"{v:8.2f}" for v in el[i:i + 8]))
     if out.elastic_modes_below_60_hz is not None:
         print(f"elastic modes below 60 Hz: {out.elastic_modes_below_60_hz}")
+    elif len(el):
+        print(f"elastic modes below 60 Hz: at least {len(el)} (the {len(out.frequencies_hz)} modes computed reach "
+              f"{el[-1]:.1f} Hz; ask --modes for more)")
     for path, label in ((out.plot, "FRF plot"), (out.bdf, "Nastran bulk data")):
         if path:
             print(f"{label} written to {path}")

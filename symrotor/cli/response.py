@@ -10,12 +10,12 @@ import math
 from dataclasses import dataclass, replace
 
 from ..models import build_blade_model
-from ..cases import Case, load_case
+from ..cases import MAX_HARMONICS, Case, harmonics_field, load_case
 from ..harmonics import as_list, padded_harmonics
 from ..response import RotorResponse, solve_checked, solve_periodic
 from ..state import load_state
 from ..targets import CONTROL_NAMES
-from .harness import Field, JsonResult, Progress, argument, as_json, case_argument, compiled_option
+from .harness import JsonResult, Progress, argument, as_json, case_argument, compiled_option, option
 
 NAME = "response"
 HELP = "steady periodic response and hub loads for given controls"
@@ -24,7 +24,8 @@ HELP = "steady periodic response and hub loads for given controls"
 def add_arguments(p) -> None:
     compiled_option(p)
     case_argument(p)
-    p.add_argument("--harmonics", type=int, default=None, help="harmonics of the periodic solution")
+    p.add_argument("--harmonics", type=option(harmonics_field(1)), default=None,
+                   help=f"harmonics of the periodic solution, 2N + 1 .. {MAX_HARMONICS} (default the case's)")
     p.add_argument("--no-check", action="store_true", help="skip the check with two more harmonics")
     p.add_argument("--contributions", action="store_true",
                    help="add each hub-load harmonic's split into blade-root-load harmonics")
@@ -159,7 +160,7 @@ def _response_case(args) -> tuple[Case, dict | None]:
     if args.state:
         case, guesses = load_state(args.state, case)
     if args.harmonics is not None:
-        h = argument("--harmonics", args.harmonics, Field(int, "", 2 * case.rotor.n_blades + 1, 40))
+        h = argument("--harmonics", args.harmonics, harmonics_field(case.rotor.n_blades))
         case = replace(case, harmonics=h)
     return case, guesses
 

@@ -4,18 +4,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
+from .. import interrupts
 from ..models import build_blade_model
-from ..cases import load_case
+from ..cases import GUST_FIELDS, load_case
 from ..codegen import compile_default
 from ..errors import InputError
+from ..march import INFLOW_MODES
 from ..newmark import Scheme
 from ..radau import RadauOptions
-from ..simio import write_march
+from ..simio import MARCH_OUTPUT, write_march
 from ..simulation import STARTS, Simulation, simulate
-from .harness import Field, JsonResult, Progress, argument, case_argument, compiled_option
+from .harness import EXIT_INTERRUPTED, EXIT_SOLVER, Field, JsonResult, Progress, case_argument, compiled_option, option
 
 NAME = "simulate"
 HELP = "time march of the rotor: sudden or trimmed start, gusts (Radau IIA by default, or Newmark)"
@@ -28,6 +31,11 @@ ROUTES = {"radau": "Radau IIA (order 5, simplified Newton), fixed steps, output 
           "newmark": "implicit Newmark (trapezoidal), exact Newton", "hht": "HHT-alpha (alpha = -0.1), exact Newton",
           "paper": "the paper's scheme: Newmark on a constant linear part, the rest explicit"}
 DEFAULT_REVS = 10.0
+#: The output options, checked before the work starts: a new directory or a previous march's.
+OUTPUTS = {"out": MARCH_OUTPUT}
+#: How long a march may be: revolutions, or seconds.
+REVS = Field(float, "", 0.0, 1e5, low_open=True)
+DURATION = Field(float, "s", 0.0, 1e4, low_open=True)
 
 
 def route(scheme: str | None, inflow: str) -> str:
@@ -42,23 +50,25 @@ def add_arguments(p) -> None:
     compiled_option(p)
     case_argument(p)
     length = p.add_mutually_exclusive_group()
-    length.add_argument("--revs", type=float, default=None, help="revolutions to march (default 10)")
-    length.add_argument("--duration", type=float, default=None, help="seconds to march")
+    length.add_argument("--revs", type=option(REVS), default=None, help="revolutions to march (default 10)")
+    length.add_argument("--duration", type=option(DURATION), default=None, help="seconds to march")
     p.add_argument("--start", choices=STARTS, default="rest",
                    help="rest: rotor at speed, blades at rest (the paper's sudden start); trim: the periodic state")
     p.add_argument("--state", default=None, help="start from a state saved by 'symrotor trim --save' (implies --start trim)")
-    p.add_argument("--dpsi-deg", type=float, default=2.0,
+    p.add_argument("--dpsi-deg", type=option(Field(float, "deg", 0.0, 30.0, low_open=True)), default=2.0,
                    help="output spacing, deg of azimuth, and the step of newmark, hht and paper (default 2)")
     p.add_argument("--scheme", choices=tuple(SCHEMES), default=None,
                    help="radau (Radau IIA, order 5, fixed steps of --step-deg; the default), newmark (beta 1/4, "
                         "gamma 1/2), hht (alpha -0.1) or the paper's explicit-RHS scheme; newmark by default with "
                         "--inflow quasi_static")
-    p.add_argument("--step-deg", type=float, default=RadauOptions().step_deg,
+    p.add_argument("--step-deg", type=option(Field(float, "deg", 0.0, 90.0, low_open=True)),
+                   default=RadauOptions().step_deg,
                    help=f"radau's step, deg of azimuth, a multiple of --dpsi-deg (default {RadauOptions().step_deg:g})")
-    p.add_argument("--inflow", choices=("fixed", "quasi_static"), default="fixed", help="inflow during the march")
-    p.add_argument("--gust-clock", type=float, default=0.0,
+    p.add_argument("--inflow", choices=INFLOW_MODES, default="fixed", help="inflow during the march")
+    p.add_argument("--gust-clock", type=option(Field(float, "s", 0.0, GUST_FIELDS["onset"].high)), default=0.0,
                    help="time of the march start on the gust's clock, s (e.g. 99 to start 1 s before a gust at 100 s)")
-    p.add_argument("--out", required=True, help="directory for the histories (npz, CSV)")
+    p.add_argument("--out", required=True,
+                   help="directory for the histories (npz, CSV): new, or one a previous march wrote (replaced whole)")
 
 
 @dataclass(frozen=True)
@@ -109,27 +119,37 @@ class SimulateOutput(JsonResult):
                    float(np.mean(its)) if len(its) else 0.0, int(np.max(its)) if len(its) else 0,
                    res.stopped is None, res.stopped, final, files)
 
+    def outcome(self) -> tuple[int, str] | None:
+        """Exit status and line of a march that stopped early (its steps are written): 130 when
+        interrupted, 3 when a step failed; None when it completed."""
+        if self.completed:
+            return None
+        where = f"the {self.steps} samples up to there are in {Path(self.files['npz']).parent}"
+        if self.stopped.startswith("interrupted"):
+            return EXIT_INTERRUPTED, f"{self.stopped}; {where}"
+        return EXIT_SOLVER, f"the march stopped early: {self.stopped}; {where}"
+
 
 def _revolutions(args, omega: float) -> float:
     """How long to march, revolutions, from ``--duration`` (s) or ``--revs``."""
     if args.duration is not None:
-        return argument("--duration", args.duration, Field(float, "s", 0.0, 1e4, low_open=True)) * omega / (2 * math.pi)
-    return argument("--revs", DEFAULT_REVS if args.revs is None else args.revs, Field(float, "", 0.0, 1e5, low_open=True))
+        return args.duration * omega / (2 * math.pi)
+    return DEFAULT_REVS if args.revs is None else args.revs
 
 
 def run(args, progress: Progress) -> SimulateOutput:
     case = load_case(args.case)
-    dpsi = argument("--dpsi-deg", args.dpsi_deg, Field(float, "deg", 0.0, 30.0, low_open=True))
+    dpsi, step = args.dpsi_deg, args.step_deg
     revs = _revolutions(args, case.rotor.omega)
     name = route(args.scheme, args.inflow)
     if name == "radau" and args.inflow == "quasi_static":
         raise InputError("argument", "--scheme", "radau holds the inflow fixed; a quasi-static inflow needs newmark or hht")
-    step = argument("--step-deg", args.step_deg, Field(float, "deg", 0.0, 90.0, low_open=True))
     scheme, method = SCHEMES[name]
     sim = simulate(case, revs, dpsi, start=args.start, state=args.state, progress=progress, inflow_mode=args.inflow,
-                   scheme=scheme, method=method, gust_time_offset=args.gust_clock, progress_bar=progress.enabled,
+                   scheme=scheme, method=method, gust_time_offset=args.gust_clock, progress_bar=progress.bar,
                    radau=RadauOptions(step_deg=step), announce=progress.stage)
-    files = write_march(args.out, sim.result, sim.start.case, build_blade_model(case.rotor.discretisation))
+    with interrupts.deferred():  # the steps computed are written, even on a second Ctrl-C
+        files = write_march(args.out, sim.result, sim.start.case, build_blade_model(case.rotor.discretisation))
     used = max(1, round(step / dpsi)) * dpsi if name == "radau" else dpsi
     return SimulateOutput.of(args, name, dpsi, used, sim, files)
 

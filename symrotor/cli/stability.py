@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from ..cases import load_case
 from ..stability import RotorFloquet, rotor_floquet
 from ..targets import CONTROL_NAMES
-from .harness import Field, JsonResult, Progress, argument, case_argument, compiled_option
+from .harness import Field, JsonResult, Progress, case_argument, compiled_option, option
 
 NAME = "stability"
 HELP = "Floquet stability of the blades about the (trimmed) periodic orbit"
@@ -17,7 +17,8 @@ HELP = "Floquet stability of the blades about the (trimmed) periodic orbit"
 def add_arguments(p) -> None:
     compiled_option(p)
     case_argument(p, "case file (TOML); trimmed first when it has a [trim] table")
-    p.add_argument("--steps", type=int, default=720, help="integration steps per revolution (default 720)")
+    p.add_argument("--steps", type=option(Field(int, "", 90, 20000)), default=720,
+                   help="integration steps per revolution, 90 .. 20000 (default 720)")
 
 
 @dataclass(frozen=True)
@@ -65,8 +66,7 @@ class StabilityOutput(JsonResult):
 
 def run(args, progress: Progress) -> StabilityOutput:
     case = load_case(args.case)
-    steps = argument("--steps", args.steps, Field(int, "", 90, 20000))
-    return StabilityOutput.of(args.case, rotor_floquet(case, steps, progress))
+    return StabilityOutput.of(args.case, rotor_floquet(case, args.steps, progress))
 
 
 def show(out: StabilityOutput) -> None:

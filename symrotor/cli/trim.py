@@ -8,18 +8,23 @@ from dataclasses import dataclass, fields
 from ..cases import load_case
 from ..errors import InputError
 from ..state import save_state
-from ..trim import TrimResult, solve_trim
-from .harness import Progress, as_json, case_argument, compiled_option
+from ..trim import TIME_LIMIT, TrimResult, solve_trim
+from .harness import Field, Output, Progress, as_json, case_argument, compiled_option, option
 from .response import ResponseSummary
 
 NAME = "trim"
 HELP = "periodic trim of the rotor (IPOPT) to the case's [trim] targets"
+
+#: The output options, checked before the work starts.
+OUTPUTS = {"save": Output("file", (".json",))}
 
 
 def add_arguments(p) -> None:
     compiled_option(p)
     case_argument(p, "case file (TOML) with a [trim] table")
     p.add_argument("--save", default=None, help="write the trimmed periodic state (JSON) for other commands")
+    p.add_argument("--time-limit", type=option(Field(float, "s", 0.0, 3600.0, low_open=True)), default=TIME_LIMIT,
+                   help=f"wall time the IPOPT solves may take, s (default {TIME_LIMIT:g})")
 
 
 @dataclass(frozen=True)
@@ -62,7 +67,7 @@ def run(args, progress: Progress) -> TrimOutput:
     case = load_case(args.case)
     if case.trim is None:
         raise InputError(args.case, "trim", "missing table: the case has no trim targets")
-    res = solve_trim(case, case.trim, progress)
+    res = solve_trim(case, case.trim, progress, time_limit=args.time_limit)
     if args.save:
         save_state(args.save, args.case, res.controls, res.inflow, res.response)
     return TrimOutput.of(args.case, res, args.save)
