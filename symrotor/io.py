@@ -114,6 +114,18 @@ def _problem(path: Path, spec: Output) -> str | None:
         return f"cannot be created: {ancestor} is not a directory"
     if not os.access(ancestor, os.W_OK | os.X_OK):
         return f"cannot be written: no permission to write in {ancestor}"
+    return _probe(ancestor)
+
+
+def _probe(directory: Path) -> str | None:
+    """Create and remove a file in ``directory``: what cannot be seen from permissions alone
+    (a read-only or pseudo file system, or root, whom every permission check passes)."""
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".symrotor-probe-", dir=directory)
+    except OSError as exc:
+        return f"cannot be written: {exc.strerror or exc} (in {directory})"
+    os.close(fd)
+    os.unlink(tmp)
     return None
 
 

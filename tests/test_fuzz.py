@@ -565,10 +565,15 @@ def test_every_numeric_option_refuses_nan_infinity_and_what_does_not_parse(work)
 def test_file_dependent_ranges_and_other_bad_arguments(work):
     rotor, case, fus = work.dir / "rotor.toml", work.dir / "case.toml", work.dir / "fuselage.toml"
     out = work.outputs / "march"
+    held = _write(work, "held_fuselage.toml", {**work.fuselage, "supports": [{"node": "hub"}]})
     members = [
         (["modes", rotor, "--blade", 5], "--blade"), (["modes", rotor, "--omega", 1000], "--omega"),
         (["response", case, "--harmonics", 2 * work.n_blades], "--harmonics"),
-        (["fuselage", fus, "--modes", 10**5], "--modes"), (["fuselage", fus, "--frf", "port:q,hub:z"], "--frf"),
+        (["fuselage", fus, "--modes", 10**5], "--modes"), (["fuselage", fus, "--modes", 415], "--modes"),
+        (["fuselage", held, "--modes", 409], "--modes"),  # 414 DOFs, 6 held by the support
+        (["simulate", case, "--out", out, "--revs", 0.002], "--revs"),  # less than one output step
+        (["simulate", case, "--out", out, "--duration", 1e-4, "--dpsi-deg", 1], "--duration"),
+        (["fuselage", fus, "--frf", "port:q,hub:z"], "--frf"),
         (["fuselage", fus, "--frf", "nowhere:z,hub:z"], "--frf"), (["fuselage", fus, "--frf", "port"], "--frf"),
         (["simulate", case, "--out", out, "--scheme", "euler"], "--scheme"),
         (["simulate", case, "--out", out, "--start", "moon"], "--start"),
@@ -581,6 +586,18 @@ def test_file_dependent_ranges_and_other_bad_arguments(work):
     ]
     for args, name in members:
         refused("arguments", args, work.outputs, (name,))
+
+
+def test_the_ends_of_the_file_dependent_ranges_pass(work):
+    # The members above are refused for the value named, not for something else: the
+    # values at the end of each range reach the (trapped) solver.
+    rotor, case, fus = work.dir / "rotor.toml", work.dir / "case.toml", work.dir / "fuselage.toml"
+    held = _write(work, "held_fuselage.toml", {**work.fuselage, "supports": [{"node": "hub"}]})
+    for args in (["modes", rotor, "--blade", work.n_blades], ["response", case, "--harmonics", 2 * work.n_blades + 1],
+                 ["fuselage", fus, "--modes", 414], ["fuselage", held, "--modes", 408],
+                 ["simulate", case, "--out", work.outputs / "march", "--revs", 0.006]):
+        with pytest.raises(ComputationStarted):
+            run([*args, "--json"])
 
 
 @FUZZ
@@ -621,6 +638,7 @@ def _bad_outputs(f: dict, kind: str, suffix: str) -> list[Path]:
     """Paths an output of ``kind`` (``"file"`` with ``suffix``, or ``"directory"``) cannot be."""
     name = f"x{suffix}" if kind == "file" else "x"
     paths = [f["file"] / name, f["file"] / "a" / "b" / name, f["fifo"], Path("")]
+    paths += [Path("/proc") / name] if Path("/proc/self").is_dir() else []  # no file can be made there, not even by root
     paths += [f["locked"] / name] if "locked" in f else []
     return paths + ([f["dir"], f["dir"] / "x.txt"] if kind == "file" else [f["file"], f["full"]])
 

@@ -13,6 +13,7 @@ import math
 import os
 import signal
 import stat
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -124,6 +125,8 @@ def test_the_output_check_names_what_is_wrong(tmp_path):
              (tmp_path / "x.png", Output("file", (".json",)), "must end in .json"),
              (tmp_path / "y.txt", Output("file", (".png", ".pdf", ".svg")), "must end in .png, .pdf or .svg"),
              (tmp_path / "f", Output("directory"), "is not a directory")]
+    if os.path.isdir("/proc/self"):  # a pseudo file system: its permissions allow what it refuses
+        cases.append((Path("/proc/symrotor.json"), Output("file", (".json",)), "cannot be written"))
     for path, spec, words in cases:
         with pytest.raises(InputError, match=words):
             check_output(path, spec, "--opt")
@@ -139,6 +142,32 @@ def test_main_returns_the_status_and_never_raises_system_exit(cli):
     assert cli("modes", "--help").returncode == 0
     res = cli("modes", "--collective-deg")
     assert res.returncode == 2 and res.stderr.count("\n") == 1 and "usage" not in res.stderr
+
+
+def test_an_interrupt_that_cpp_code_turned_into_an_error_is_an_interrupt(capsys):
+    # CasADi notices Ctrl-C itself and raises its own RuntimeError: the recorded signal decides.
+    from types import SimpleNamespace
+
+    from symrotor.cli import harness
+
+    def run(args, progress):
+        progress.stage("evaluating a CasADi Function")
+        with interrupts.deferred():
+            os.kill(os.getpid(), signal.SIGTERM)  # recorded (the handler of symrotor.interrupts)
+            raise RuntimeError("Error in Function::call for 'F' [MXFunction] at .../casadi/core/function.cpp:1458")
+
+    def fails(args, progress):
+        raise RuntimeError("a bug")
+
+    for body, expected in ((run, 143), (fails, None)):
+        command = SimpleNamespace(NAME="fake", HELP="", add_arguments=lambda p: None, run=body, show=print)
+        if expected is None:  # without a signal an error is a bug, shown with its traceback
+            with pytest.raises(RuntimeError, match="a bug"):
+                harness.run({"fake": command}, ["fake"], "")
+            continue
+        assert harness.run({"fake": command}, ["fake"], "") == expected
+        err = capsys.readouterr().err
+        assert err == "symrotor: interrupted during: evaluating a CasADi Function (SIGTERM)\n"
 
 
 def test_a_warning_is_one_line(monkeypatch, tmp_path, cli):

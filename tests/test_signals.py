@@ -104,12 +104,16 @@ def _check_stopped(status, err, took, sig, stage_words):
 def test_trim_stops_at_every_stage_and_writes_nothing(small, tmp_path, sig, stage, after):
     # IPOPT runs C++ that swallows Ctrl-C by itself: the trim of a thrust it cannot reach
     # would run on for seconds and then fail; stopped, it exits at once.
+    # An older state at --save stays as it was (a trim that swallowed the interrupt would
+    # run on and overwrite it).
     save = tmp_path / "state.json"
+    save.write_text("the state of an earlier trim\n")
     child = Child("trim", small["hard"], "--save", save, "--json")
     child.wait_for(stage)
     status, out, err, took = child.stop(sig, after)
     _check_stopped(status, err, took, sig, stage)
-    assert out == "" and not save.exists() and list(tmp_path.iterdir()) == []
+    assert out == "" and list(tmp_path.iterdir()) == [save]  # no temporary file left either
+    assert save.read_text() == "the state of an earlier trim\n"
 
 
 def test_trim_interrupted_while_compiling_leaves_no_library_and_no_compiler(small, tmp_path):
@@ -147,7 +151,7 @@ def test_periodic_newton_iterations_stop_and_write_nothing(small, tmp_path, sig)
 
 
 @pytest.mark.parametrize("sig, scheme", [(signal.SIGINT, "newmark"), (signal.SIGTERM, "newmark"),
-                                         (signal.SIGINT, "radau")])
+                                         (signal.SIGINT, "radau"), (signal.SIGTERM, "radau")])
 def test_march_stops_and_keeps_the_steps_it_finished(small, tmp_path, sig, scheme):
     out_dir = tmp_path / "march"
     child = Child("simulate", small["fly"], "--scheme", scheme, "--revs", 2000 if scheme == "radau" else 100,

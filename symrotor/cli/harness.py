@@ -207,6 +207,12 @@ def _run(commands: dict[str, ModuleType], argv: list[str] | None, description: s
         return _fail(str(exc), EXIT_INPUT)
     except (ConvergenceError, SymrotorError) as exc:
         return _fail(str(exc), EXIT_SOLVER)
+    except Exception:
+        # C++ code (CasADi) that noticed the signal may end in an error of its own: the
+        # interrupt recorded is what happened. Anything else is a bug, shown as one.
+        if interrupts.pending() is None:
+            raise
+        return _interrupted(interrupts.pending(), progress)
     finally:
         if progress is not None:
             progress.close()

@@ -141,6 +141,10 @@ def run(args, progress: Progress) -> SimulateOutput:
     case = load_case(args.case)
     dpsi, step = args.dpsi_deg, args.step_deg
     revs = _revolutions(args, case.rotor.omega)
+    if round(revs * 360.0 / dpsi) < 1:  # else a march of no step, written as if it had run
+        raise InputError("argument", "--duration" if args.duration is not None else "--revs",
+                         f"must be at least one output step of {dpsi:g} deg ({dpsi / 360:g} revolutions, "
+                         f"{2 * math.pi * dpsi / 360 / case.rotor.omega:.3g} s); got {revs:g} revolutions")
     name = route(args.scheme, args.inflow)
     if name == "radau" and args.inflow == "quasi_static":
         raise InputError("argument", "--scheme", "radau holds the inflow fixed; a quasi-static inflow needs newmark or hht")
