@@ -342,14 +342,17 @@ class RadauIntegrator:
             r, used = info[0, :, k], info[1, :, k]
             stq = info[2:2 + 3 * n, :, k].reshape(n, 3, nb, order="F").transpose(2, 0, 1)
             stv = info[2 + 3 * n:2 + 6 * n, :, k].reshape(n, 3, nb, order="F").transpose(2, 0, 1)
-            finite = np.isfinite(r) & np.all(np.abs(stq) <= MAX_COORDINATE, axis=(1, 2))  # NaN is not
-            bad = ~finite | (r > opt.tol)
+            finite = np.isfinite(r) & np.all(np.isfinite(stq), axis=(1, 2))
+            bounded = finite & np.all(np.abs(stq) <= MAX_COORDINATE, axis=(1, 2))
+            bad = ~bounded | (r > opt.tol)
             if bad.any():
                 m = int(np.argmax(bad))
                 where = f"Radau step {first + k + 1} of {n_steps} (t = {(tau0 + (first + k + 1) * h) * time_scale:.4f} s)"
-                return (f"{where}: non-finite or diverged state of blade {m + 1} (a coordinate beyond "
-                        f"{MAX_COORDINATE:g})" if not finite[m] else
-                        f"{where} did not converge: stage residual {r[m]:.3e} of blade {m + 1} after "
+                if not finite[m]:
+                    return f"{where}: non-finite state of blade {m + 1}"
+                if not bounded[m]:
+                    return f"{where}: diverged state of blade {m + 1} (a coordinate beyond {MAX_COORDINATE:g})"
+                return (f"{where} did not converge: stage residual {r[m]:.3e} of blade {m + 1} after "
                         f"{opt.corrections} corrections (accepted: {opt.tol:g})")
             for key, value in zip(("residual", "corrections", "stage_q", "stage_v", "q", "v"),
                                   (r, used, stq, stv, stq[:, :, 2], stv[:, :, 2])):

@@ -270,6 +270,17 @@ def test_an_interrupted_march_keeps_the_steps_it_finished(method):
     assert res.q.shape[0] == res.hub["T"].shape[0] == steps + 1 and np.all(np.isfinite(res.q))
 
 
+@pytest.mark.parametrize("method, words", [("implicit", "diverged: a coordinate beyond 10"),
+                                           ("radau", "diverged state of blade 1 (a coordinate beyond 10)")])
+def test_a_march_stops_where_a_coordinate_runs_away(method, words):
+    # Finite but far beyond any blade deflection (20 R at the tip): the march stops at once
+    # instead of running on to overflow.
+    start = (np.full((4, 5), 20.0), np.zeros((4, 5)))
+    res = march(_small(harmonics=2), 1, 2.0, start=start, inflow=0.04, method=method)
+    assert words in res.stopped and "step 1 of " in res.stopped and not res.interrupted
+    assert len(res.t) == 1
+
+
 def test_library_options_are_checked():
     case = _small(harmonics=2)
     with pytest.raises(ValueError, match="inflow_mode"):
