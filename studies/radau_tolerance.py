@@ -27,7 +27,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from common import MODELS, march_through_gust, markdown_table, write_csv  # noqa: E402
+from common import MODELS, march_through_gust, markdown_table, out_directory, write_csv  # noqa: E402
 from symrotor.io import save_figure  # noqa: E402
 from symrotor.radau import RadauOptions  # noqa: E402
 from symrotor.vibration import transfer_for, transient_vibration  # noqa: E402
@@ -62,7 +62,7 @@ def port_spectrum(cabin, t: np.ndarray, hub: dict, samples: int) -> tuple[np.nda
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out")
+    ap.add_argument("--out", default="out", type=out_directory)
     out = Path(ap.parse_args().out)
     cabin = transfer_for(MODELS / "fuselage_truss.toml", ["port"], zeta=0.0)
     records = {label: hub_record(dpsi, options) for label, (dpsi, options) in ROUTES.items()}

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from common import CASES, MODELS, markdown_table, write_csv
+from common import CASES, MODELS, markdown_table, out_directory, write_csv
 from symrotor.cases import load_case
 from symrotor.conventions import G0
 from symrotor.io import write_text
@@ -29,7 +29,7 @@ PAPER = {(0.05, 1): (0.01480, 0.0152), (0.05, 4): (0.0009, 0.0009),
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="out")
+    ap.add_argument("--out", default="out", type=out_directory)
     out = Path(ap.parse_args().out)
     points = ["port", "starboard"]
     cabin = transfer_for(MODELS / "fuselage_truss.toml", points, zeta=0.0)  # undamped, as the paper

@@ -35,7 +35,7 @@ from .models import build_blade_model
 from .response import PERIODIC_FUNCTIONS, RotorResponse, solve_periodic
 from .simio import MarchRecord, read_march, write_csv
 from .trim import solve_trim
-from .vibration import DIRECTIONS, PointVibration, periodic_vibration, transfer_for, transient_vibration
+from .vibration import DIRECTIONS, periodic_vibration, transfer_for, transient_vibration
 
 #: The cabin points of the paper's Tables 5-6.
 DEFAULT_POINTS = ("port", "starboard")

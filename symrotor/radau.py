@@ -37,7 +37,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from . import interrupts
 from .cases import swashplate_pitch
+from .conventions import MAX_COORDINATE
 from .codegen import cache_key, compiled_function, shared_subexpressions
 from .gust import one_minus_cos
 
@@ -241,6 +243,8 @@ class RadauRecord:
         (n_steps, n_blades) simplified-Newton corrections each step took.
     stopped : str or None
         Why the integration stopped early, None if it completed.
+    interrupted : bool
+        Whether it stopped on Ctrl-C or SIGTERM (the blocks of steps finished are kept).
     """
 
     tau: np.ndarray
@@ -251,6 +255,7 @@ class RadauRecord:
     residual: np.ndarray
     corrections: np.ndarray
     stopped: str | None = None
+    interrupted: bool = False
 
 
 class RadauIntegrator:
@@ -305,40 +310,70 @@ class RadauIntegrator:
             Seconds per unit tau, for the message of a step that fails.
         h : float, optional
             Step in tau; default ``options.step_deg``.
+
+        Returns
+        -------
+        RadauRecord
+            On a step that fails, or on Ctrl-C or SIGTERM (between two generated blocks of
+            steps), with the steps finished before and why it stopped.
         """
         opt, nb, n = self.options, self.nb, self.n
         h = math.radians(opt.step_deg) if h is None else h
         per = opt.steps_per_call
         x = np.stack([np.concatenate([q0[m], v0[m], np.tile(a0[m], 4), [tau0, h, phases[m]], controls, air,
                                       params[:, m]]) for m in range(nb)], axis=1)
-        blocks, stopped, done = [], None, 0
+        out = {"q": [q0[None]], "v": [v0[None]], "stage_q": [], "stage_v": [], "residual": [], "corrections": []}
+        stopped, done, interrupted = None, 0, False
         last = [m * (per // opt.jacobian_every) + per // opt.jacobian_every - 1 for m in range(nb)]
         while done < n_steps and stopped is None:
-            xs, info = (np.asarray(o) for o in self.block(x))
-            take = min(per, n_steps - done)
-            info = info.reshape(info.shape[0], nb, per)[:, :, :take]  # rows, blade, step
-            r, used = info[0].T, info[1].T  # (step, blade)
-            stq = info[2:2 + 3 * n].reshape(n, 3, nb, take, order="F").transpose(3, 2, 0, 1)
-            stv = info[2 + 3 * n:2 + 6 * n].reshape(n, 3, nb, take, order="F").transpose(3, 2, 0, 1)
-            finite = np.isfinite(r) & np.all(np.isfinite(stq), axis=(2, 3))
-            bad = ~finite | (r > opt.tol)
-            good = int(np.argmax(bad.any(axis=1))) if bad.any() else take
-            blocks.append((r[:good], used[:good], stq[:good], stv[:good]))
-            if good < take:
-                m = int(np.argmax(bad[good]))
-                step = done + good + 1
-                where = f"Radau step {step} of {n_steps} (t = {(tau0 + step * h) * time_scale:.4f} s)"
-                stopped = (f"{where}: non-finite state of blade {m + 1}" if not finite[good, m] else
-                           f"{where} did not converge: stage residual {r[good, m]:.3e} of blade {m + 1} after "
-                           f"{opt.corrections} corrections (accepted: {opt.tol:g})")
-            done += take
-            x = xs[:, last]
-            if progress:
-                progress(min(done, n_steps), n_steps)
-        res, its, sq, sv = (np.concatenate([b[i] for b in blocks]) for i in range(4))
-        return RadauRecord(tau=tau0 + h * np.arange(len(res) + 1), q=np.concatenate([q0[None], sq[:, :, :, 2]]),
-                           v=np.concatenate([v0[None], sv[:, :, :, 2]]), stage_q=sq, stage_v=sv, residual=res,
-                           corrections=its, stopped=stopped)
+            try:
+                xs, info = (np.asarray(o) for o in self.block(x))
+                with interrupts.deferred():  # a block of steps is recorded whole or not at all
+                    take = min(per, n_steps - done)
+                    stopped = self._record(info, take, done, n_steps, (tau0, h, time_scale), out)
+                    done += take
+                    x = xs[:, last]
+                if progress and stopped is None:
+                    progress(done, n_steps)
+            except KeyboardInterrupt:
+                finished = sum(len(r) for r in out["residual"])
+                stopped = f"interrupted at t = {(tau0 + finished * h) * time_scale:.4f} s (after step {finished} of {n_steps})"
+                interrupted = True
+        empty = {"stage_q": (0, nb, n, 3), "stage_v": (0, nb, n, 3), "residual": (0, nb), "corrections": (0, nb)}
+        arrays = {k: np.concatenate(v) if v else np.zeros(empty[k]) for k, v in out.items()}
+        nstep = len(arrays["residual"])
+        return RadauRecord(tau=tau0 + h * np.arange(nstep + 1), stopped=stopped, interrupted=interrupted, **arrays)
+
+    def _record(self, info: np.ndarray, take: int, first: int, n_steps: int, clock: tuple, out: dict) -> str | None:
+        """Append the first ``take`` steps of a block's ``info`` to ``out`` up to a step that
+        failed, and say why it failed (``clock = (tau0, h, seconds per tau)`` for the message).
+
+        The steps are checked at once (NumPy over the block) rather than one by one: the
+        check runs for every 30 steps of the fastest route."""
+        opt, nb, n = self.options, self.nb, self.n
+        tau0, h, time_scale = clock
+        info = info.reshape(info.shape[0], nb, opt.steps_per_call)[:, :, :take]  # rows, blade, step
+        r, used = info[0].T, info[1].T  # (step, blade)
+        stq = info[2:2 + 3 * n].reshape(n, 3, nb, take, order="F").transpose(3, 2, 0, 1)
+        stv = info[2 + 3 * n:2 + 6 * n].reshape(n, 3, nb, take, order="F").transpose(3, 2, 0, 1)
+        finite = np.isfinite(r) & np.all(np.isfinite(stq), axis=(2, 3))
+        bounded = finite & np.all(np.abs(stq) <= MAX_COORDINATE, axis=(2, 3))
+        bad = ~bounded | (r > opt.tol)
+        good = int(np.argmax(bad.any(axis=1))) if bad.any() else take
+        for key, value in zip(("residual", "corrections", "stage_q", "stage_v", "q", "v"),
+                              (r, used, stq, stv, stq[:, :, :, 2], stv[:, :, :, 2])):
+            out[key].append(value[:good])
+        if good == take:
+            return None
+        m = int(np.argmax(bad[good]))
+        step = first + good + 1
+        where = f"Radau step {step} of {n_steps} (t = {(tau0 + step * h) * time_scale:.4f} s)"
+        if not finite[good, m]:
+            return f"{where}: non-finite state of blade {m + 1}"
+        if not bounded[good, m]:
+            return f"{where}: diverged state of blade {m + 1} (a coordinate beyond {MAX_COORDINATE:g})"
+        return (f"{where} did not converge: stage residual {r[good, m]:.3e} of blade {m + 1} after "
+                f"{opt.corrections} corrections (accepted: {opt.tol:g})")
 
 
     def integrate_to(self, q0: np.ndarray, v0: np.ndarray, tau0: float, tau_end: float, breakpoints,
@@ -392,7 +427,7 @@ def join_records(records: list[RadauRecord]) -> RadauRecord:
                        stage_v=np.concatenate([r.stage_v for r in records]),
                        residual=np.concatenate([r.residual for r in records]),
                        corrections=np.concatenate([r.corrections for r in records]),
-                       stopped=records[-1].stopped)
+                       stopped=records[-1].stopped, interrupted=records[-1].interrupted)
 
 
 def hermite_weights(s: float) -> np.ndarray:

@@ -18,6 +18,7 @@ from symrotor.comfort import comfort_labels, weighting_factor
 from symrotor.conventions import G0
 from symrotor.fe.assembly import assemble
 from symrotor.fe.model import load_fuselage
+from symrotor.io import write_file_set
 
 from conftest import SMALL_MODEL
 
@@ -124,13 +125,20 @@ def test_hub_loads_through_the_truss_are_the_direct_solve(periodic, small_case, 
         assert np.max(np.abs(got - expected)) < tol * np.max(np.abs(expected)), n
 
 
-def _write_march(directory, t, psi, hub, case="nowhere.toml"):
-    """A march archive as ``symrotor simulate`` writes it (the channels this command reads)."""
-    directory.mkdir(parents=True, exist_ok=True)
+def _write_march(directory, t, psi, hub, case="nowhere.toml", drop=()):
+    """A march archive as ``symrotor simulate`` writes it (the channels this command reads,
+    less those in ``drop``), as one set of files with its manifest."""
     arrays = {"t": t, "psi": psi, "meta": np.array(json.dumps({"case": case, "stopped": None}))}
     units = {"T": "N", "H": "N", "Y": "N", "Mx": "Nm", "My": "Nm", "Q": "Nm"}
     arrays.update({f"{k}_{units[k]}": hub[k] for k in LOADS})
-    np.savez(directory / "march.npz", **arrays)
+    for name in drop:
+        del arrays[name]
+
+    def npz(path):
+        with open(path, "wb") as fh:
+            np.savez(fh, **arrays)
+
+    write_file_set(directory, {"march.npz": npz}, {"case": case})
 
 
 def test_pure_tone_through_the_march_route(tmp_path, models_dir):
@@ -272,10 +280,7 @@ def test_bad_input_is_one_line_and_exit_2(args, words, small_case, models_dir, t
     t = np.arange(50) * (2 * math.pi / 180) / OMEGA  # 2 deg steps, 49 of the 180 of a revolution
     _write_march(tmp_path / "short", t, OMEGA * t, {k: 0 * t for k in LOADS})
     _write_march(tmp_path / "odd", 1.1 * t, 1.1 * OMEGA * t, {k: 0 * t for k in LOADS})
-    _write_march(tmp_path / "nochannel", t, OMEGA * t, {k: 0 * t for k in LOADS})
-    archive = dict(np.load(tmp_path / "nochannel" / "march.npz"))
-    del archive["Q_Nm"]
-    np.savez(tmp_path / "nochannel" / "march.npz", **archive)
+    _write_march(tmp_path / "nochannel", t, OMEGA * t, {k: 0 * t for k in LOADS}, drop=("Q_Nm",))
     (tmp_path / "empty").mkdir()
     (tmp_path / "damping2.toml").write_text((models_dir / "fuselage_truss.toml").read_text() + "\n[modal]\ndamping = 2.0\n")
     names = {"CASE": small_case, "NOHUB": _no_hub_fuselage(tmp_path / "nohub.toml"), "MISSING": tmp_path / "nothing",

@@ -42,7 +42,6 @@ from symrotor.harmonics import complex_harmonics  # noqa: E402
 from symrotor.march import RotorMarch, march, periodic_start  # noqa: E402
 from symrotor.models import build_blade_model  # noqa: E402
 from symrotor.newmark import newton_update  # noqa: E402
-from symrotor.radau import RadauOptions  # noqa: E402
 from symrotor.response import solve_periodic  # noqa: E402
 from symrotor.trim import solve_trim  # noqa: E402
 

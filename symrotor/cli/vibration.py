@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 
@@ -12,13 +13,17 @@ from ..cabin_vibration import (DEFAULT_DAMPING, DEFAULT_POINTS, Airframe, CaseVi
 from ..cases import load_case
 from ..conventions import G0
 from ..errors import InputError
+from ..io import Output, check_output
 from ..fe.model import DAMPING_FIELD
 from ..targets import CONTROL_NAMES
 from ..vibration import DIRECTIONS, TRANSIENT_ROUTE, WEIGHTING
-from .harness import Field, JsonResult, Progress, argument, compiled_option
+from .harness import Field, JsonResult, Progress, argument, compiled_option, option
 
 NAME = "vibration"
 HELP = "cabin acceleration at fuselage points (harmonics in g) and ISO 2631-1 ride comfort"
+
+#: The output options, checked before the work starts (a directory written into).
+OUTPUTS = {"out": Output("directory")}
 
 
 def add_arguments(p) -> None:
@@ -29,13 +34,15 @@ def add_arguments(p) -> None:
     p.add_argument("--fuselage", default=None, help="fuselage file (default the one the case names)")
     p.add_argument("--points", default=",".join(DEFAULT_POINTS),
                    help=f"named fuselage points, comma separated (default {','.join(DEFAULT_POINTS)})")
-    p.add_argument("--damping", type=float, default=None,
+    p.add_argument("--damping", type=option(DAMPING_FIELD), default=None,
                    help=f"modal damping ratio of the elastic modes, in [0, 1) (default the fuselage file's "
                         f"[modal] damping, else {DEFAULT_DAMPING:g}; 0 is the paper's undamped eq. 3)")
     p.add_argument("--trim", action="store_true", help="trim to the case's [trim] targets first")
     p.add_argument("--harmonics", type=int, default=None, help="harmonics of the periodic solution")
-    p.add_argument("--skip-revs", type=int, default=0, help="with --march: whole revolutions left out at the start")
-    p.add_argument("--out", default=None, help="with --march: directory for the CSV and PNG (default the march's)")
+    p.add_argument("--skip-revs", type=option(Field(int, "", 0, 100000)), default=0, help="with --march: whole revolutions left out at the start")
+    p.add_argument("--out", default=None,
+                   help="with --march: directory for the CSV and PNG (default DIR_vibration beside the march's "
+                        "directory, which stays the march's own set of files)")
     p.add_argument("--plot", action="store_true", help="with --march: also write the records and spectra as PNG")
 
 
@@ -145,9 +152,11 @@ def _run_march(args) -> MarchVibrationOutput:
     """``--march DIR``: read the march, transform it, write its records and spectra."""
     if args.case is not None or args.trim or args.harmonics is not None:
         raise InputError("argument", "--march", "takes no case file, --trim or --harmonics (the march has its own)")
-    skip = argument("--skip-revs", args.skip_revs, Field(int, "", 0, 100000))
+    skip = args.skip_revs
+    out = args.out or str(Path(args.march).resolve().parent / f"{Path(args.march).resolve().name}_vibration")
+    check_output(out, OUTPUTS["out"], "--out")
     result = march_vibration(args.march, args.fuselage, _points(args.points), _damping(args), skip)
-    files = write_march_vibration(result, args.out or args.march, args.plot)
+    files = write_march_vibration(result, out, args.plot)
     return MarchVibrationOutput.of(result, skip, files)
 
 
