@@ -4,7 +4,7 @@ A case file is TOML (keys in ``docs/data.md``):
 
 ```toml
 rotor = "../rotor_4blade.toml"      # path relative to this file
-fuselage = "../fuselage_truss.toml" # optional: the airframe of `symrotor vibration`
+fuselage = "../fuselage_truss_placed.toml" # optional: the airframe of `symrotor vibration`
 [flight]
 mu = 0.15                           # advance ratio V cos(alpha_s) / (Omega R)
 shaft_angle_deg = 3.0               # nose down positive

@@ -36,7 +36,7 @@ def test_shipped_cases_load_and_carry_table4(models_dir):
             assert case.gust.direction in f.stem and case.gust.length == pytest.approx(25 * 4.5)
         # The four-bladed cases name the airframe of their cabin vibration; the truss carries
         # the four-bladed rotor's mass at its hub, so the two-bladed ones name none.
-        assert case.fuselage == (str(models_dir / "fuselage_truss.toml") if key[0] == "rotor4" else None)
+        assert case.fuselage == (str(models_dir / "fuselage_truss_placed.toml") if key[0] == "rotor4" else None)
 
 
 def _case_text(models_dir):
@@ -49,7 +49,7 @@ def _case_text(models_dir):
     (('model = "momentum"', 'model = "fixed"'), "inflow.lambda", "missing"),
     (('model = "momentum"', 'model = "vortex"'), "inflow.model", "'momentum', 'fixed'"),
     (('rotor = "../rotor_4blade.toml"', 'rotor = "../nope.toml"'), "rotor", "not found"),
-    (('fuselage = "../fuselage_truss.toml"', "fuselage = 3"), "fuselage", "must be a string"),
+    (('fuselage = "../fuselage_truss_placed.toml"', "fuselage = 3"), "fuselage", "must be a string"),
     (("[controls]", "[controls]\ntheta2c_deg = 1.0"), "controls.theta2c_deg", "unknown key"),
     (("[inflow]", '[gust]\ndirection = "sideways"\namplitude = 1.0\nonset = 0.0\nlength = 10.0\n[inflow]'),
      "gust.direction", "'vertical', 'horizontal'"),

@@ -55,8 +55,9 @@ def trimmed(name):
 
 
 @lru_cache(maxsize=None)
-def cabin():
-    return CabinTransfer(MODELS / "fuselage_truss.toml", [("port", "z"), ("starboard", "z")])
+def cabin(truss="fuselage_truss.toml"):
+    """Port and starboard vertical accelerance of a truss (the figures' studies use the first)."""
+    return CabinTransfer(MODELS / truss, [("port", "z"), ("starboard", "z")])
 
 
 # -- blade frequencies (studies/blade_frequencies.py) ----------------------------------------
@@ -195,13 +196,15 @@ def test_figs7_10_argand_segments(name, n):
 
 
 # -- Tables 5-6 (studies/table05_06_cabin.py) ------------------------------------------------
-def test_tables5_6_cabin_levels():
+@pytest.mark.parametrize("truss", ["fuselage_truss_placed.toml", "fuselage_truss.toml"])
+def test_tables5_6_cabin_levels(truss):
+    # The default airframe (placed by frequency) and the first truss alike.
     acc = {}
     for mu in (0.05, 0.15):
         for kind in ("", "asym_"):
             hub = periodic(_name("rotor4", mu, kind)).hub_harmonics()
             for n in (1, 4):
-                acc[(mu, kind, n)] = np.abs(cabin().acceleration(n * OMEGA, hub_load_vector(hub, n))) / G0
+                acc[(mu, kind, n)] = np.abs(cabin(truss).acceleration(n * OMEGA, hub_load_vector(hub, n))) / G0
     for mu in (0.05, 0.15):
         # Identical blades: no 1/rev ("would be null due to the blade balancing effect").
         assert np.all(acc[(mu, "", 1)] < 1e-10 * acc[(mu, "asym_", 1)])

@@ -46,7 +46,7 @@ def small_case(tmp_path_factory, models_dir):
     (d / "rotor.toml").write_text(rotor)
     case = (models_dir / "cases" / "rotor4_asym_mu005.toml").read_text()
     case = case.replace('rotor = "../rotor_4blade.toml"', 'rotor = "rotor.toml"')
-    case = case.replace('fuselage = "../fuselage_truss.toml"', f'fuselage = "{models_dir / "fuselage_truss.toml"}"')
+    case = case.replace('fuselage = "../fuselage_truss_placed.toml"', f'fuselage = "{models_dir / "fuselage_truss_placed.toml"}"')
     case = case[:case.index("[trim]")]
     (d / "case.toml").write_text(case)
     return d / "case.toml"
@@ -67,7 +67,7 @@ def test_json_contract(periodic, models_dir):
     assert out["trimmed"] is False and out["omega"] == OMEGA and out["gust_ignored"] is False
     assert out["controls"] == pytest.approx({"theta0_deg": 9.7, "theta1c_deg": 0.26, "theta1s_deg": -1.32})
     air = out["airframe"]
-    assert air["fuselage"] == str(models_dir / "fuselage_truss.toml")
+    assert air["fuselage"] == str(models_dir / "fuselage_truss_placed.toml")
     assert air["damping_ratio"] == 0.02 and air["damping_source"] == "default"
     assert air["weighting"] == {"x": "W_d", "y": "W_d", "z": "W_k"}
     assert [p["point"] for p in out["points"]] == ["port", "starboard"]
@@ -109,16 +109,16 @@ def _direct_accelerance(model, points, omega, zeta):
 
 @pytest.mark.parametrize("damping", ["0", None])
 def test_hub_loads_through_the_truss_are_the_direct_solve(periodic, small_case, models_dir, damping):
-    # Eq. (4) at 1/rev and 4/rev on the shipped truss, from the response command's hub-load
+    # Eq. (4) at 1/rev and 4/rev on the default (placed) truss, from the response command's hub-load
     # harmonics: the command's 100 modes with the residual flexibility of the rest against
     # the full dense solve (their difference, the dynamic part of the modes left out, is
-    # 0.13 % at 4/rev, 4e-6 at 1/rev).
+    # 0.03 % at 4/rev, 1e-5 at 1/rev; 0.13 % and 4e-6 on the first truss).
     out = _json("vibration", small_case, "--damping", damping) if damping else periodic[0]
     zeta = out["airframe"]["damping_ratio"]
     assert zeta == (0.0 if damping else 0.02)
     hub = {k: np.array([_phasor(r) for r in periodic[1]["hub_loads"][k]]) for k in LOADS}
-    model = load_fuselage(models_dir / "fuselage_truss.toml")
-    for n, tol in ((1, 1e-4), (4, 5e-3)):
+    model = load_fuselage(models_dir / "fuselage_truss_placed.toml")
+    for n, tol in ((1, 1e-4), (4, 1e-3)):
         expected = _direct_accelerance(model, ["port", "starboard"], n * OMEGA, zeta) @ hub_load_vector(hub, n)
         got = np.array([p["harmonics"][d][n - 1]["amplitude_ms2"] * np.exp(1j * math.radians(p["harmonics"][d][n - 1]["phase_deg"]))
                         for p in out["points"] for d in "xyz"])
