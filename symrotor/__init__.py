@@ -5,7 +5,8 @@ The modules, layer by layer (a module imports only from its own layer and those 
 Foundations
     :mod:`~symrotor.conventions` (frames, signs and the unit policy: read first),
     :mod:`~symrotor.errors`, :mod:`~symrotor.validation` (input schemas),
-    :mod:`~symrotor.io` (atomic files, progress).
+    :mod:`~symrotor.interrupts` (Ctrl-C and SIGTERM), :mod:`~symrotor.io` (atomic files,
+    output checks, progress), :mod:`~symrotor.codegen` (compiled code cache).
 Blade sections
     :mod:`~symrotor.shapes` (Ritz functions), :mod:`~symrotor.quadrature` (span
     integration), :mod:`~symrotor.discretisation` (what a blade model is built for),
@@ -27,8 +28,7 @@ Analyses
     :mod:`~symrotor.modes` (rotating modes, fan diagrams), :mod:`~symrotor.response`
     (periodic response), :mod:`~symrotor.trim` (periodic trim), :mod:`~symrotor.stability`
     (Floquet), :mod:`~symrotor.newmark`, :mod:`~symrotor.radau` and :mod:`~symrotor.march` (time marching),
-    :mod:`~symrotor.simulation` (where a march starts), :mod:`~symrotor.codegen` (compiled
-    code cache).
+    :mod:`~symrotor.simulation` (where a march starts).
 Fuselage and cabin
     :mod:`symrotor.fe` (:mod:`~symrotor.fe.beam`, :mod:`~symrotor.fe.truss`,
     :mod:`~symrotor.fe.model`, :mod:`~symrotor.fe.assembly`, :mod:`~symrotor.fe.modal`,

@@ -26,7 +26,7 @@ import numpy as np
 
 from .cabin import CabinTransfer
 from .cases import Case, load_case
-from .codegen import compile_default, compiler, compiling
+from .codegen import compile_default, compiling, runs_compiled
 from .errors import InputError
 from .fe.analysis import modal_damping
 from .fe.model import FuselageModel, load_fuselage
@@ -189,7 +189,7 @@ def case_vibration(case: Case, frame: Airframe, trim: bool = False, compiled: bo
                    f"damping {frame.damping:.1%})")
     seats = periodic_vibration(response.hub_harmonics(), case.rotor.omega, frame.transfer, list(frame.points),
                                range(1, response.n_max + 1))
-    return CaseVibration(response, trim, use and compiler() is not None, note, frame, seats)
+    return CaseVibration(response, trim, runs_compiled(use), note, frame, seats)
 
 
 @dataclass(frozen=True)
@@ -212,6 +212,11 @@ class MarchVibration:
         (count,) times of the samples used, s.
     acceleration : numpy.ndarray
         (count, n_points, 3) acceleration at the points, x, y, z, m/s^2, mean removed.
+    end_mismatch : float
+        How far the hub loads one period after the window's start are from those at its
+        start: the largest over the six loads of the difference over the load's range in
+        the window. The transform takes the window as one period, so a record that is not
+        periodic (a transient, a gust) wraps its end onto its start.
     """
 
     record: MarchRecord
@@ -223,6 +228,7 @@ class MarchVibration:
     points: list
     t: np.ndarray
     acceleration: np.ndarray
+    end_mismatch: float
 
     @property
     def frequency_hz(self) -> np.ndarray:
@@ -294,7 +300,23 @@ def march_vibration(directory: str | Path, fuselage: str | Path | None = None, p
     t = record.t[used]
     seats, _, acc = transient_vibration(t, {k: v[used] for k, v in record.hub.items()}, frame.transfer,
                                         list(frame.points))
-    return MarchVibration(record, first, count, revs, omega, frame, seats, t, acc)
+    end = min(first + count, len(record.t) - 1)  # the sample one period on
+    mismatch = max(abs(v[end] - v[first]) / max(np.ptp(v[used]), 1e-300) for v in record.hub.values())
+    return MarchVibration(record, first, count, revs, omega, frame, seats, t, acc, float(mismatch))
+
+
+#: Above this end mismatch (:class:`MarchVibration`) the record is said not to be periodic.
+PERIODIC_TOLERANCE = 0.05
+
+
+def periodicity_note(result: MarchVibration) -> str | None:
+    """A warning when the window is not periodic enough for the transform, else None."""
+    if result.end_mismatch <= PERIODIC_TOLERANCE:
+        return None
+    return (f"the record is not periodic (its hub loads one period on differ from its start by "
+            f"{100 * result.end_mismatch:.0f} % of their range): the transform wraps its end onto its start, "
+            "which shows as spurious peaks at both ends and broadband lines; start the march on the periodic "
+            "orbit (--start trim), skip its start-up with --skip-revs, or read the spectrum as indicative")
 
 
 def _columns(points: tuple, suffix: str) -> list[str]:

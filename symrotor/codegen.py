@@ -93,6 +93,12 @@ def compiler() -> str | None:
     return None
 
 
+def runs_compiled(enabled: bool) -> bool:
+    """Whether Functions asked for compiled (``enabled``) really run as compiled code: not
+    without a C compiler, where they fall back to the virtual machine."""
+    return bool(enabled) and compiler() is not None
+
+
 def source_fingerprint() -> str:
     """Hash of symrotor's own source files, so that a code change invalidates the cache."""
     h = hashlib.sha256()

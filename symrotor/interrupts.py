@@ -24,7 +24,7 @@ import threading
 from contextlib import contextmanager
 from typing import Iterator
 
-__all__ = ["Terminated", "check", "deferred", "pending", "recorded"]
+__all__ = ["Terminated", "caused", "check", "deferred", "pending", "recorded"]
 
 
 class Terminated(KeyboardInterrupt):
@@ -38,6 +38,12 @@ _deferring = 0
 def pending() -> KeyboardInterrupt | None:
     """The interrupt received within :func:`recorded`, or None."""
     return _pending
+
+
+def caused(exc: BaseException) -> bool:
+    """Whether ``exc`` is an interrupt, or an error that CasADi raised in its place (the
+    signal arrived inside its C++ code and an interrupt is recorded)."""
+    return isinstance(exc, KeyboardInterrupt) or _pending is not None
 
 
 def check() -> None:

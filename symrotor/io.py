@@ -329,7 +329,9 @@ class Progress:
     """One line per stage on stderr when it is a terminal and output is not JSON.
 
     ``$SYMROTOR_PROGRESS=1`` prints the stage lines in any case (for scripts watching a
-    run); the march's progress bar is drawn only on a terminal.
+    run); the march's progress bar is drawn only on a terminal, and there its first update
+    is a stage line of its own (``march: first steps done``), so that a script knows the
+    march has begun stepping.
 
     Parameters
     ----------
@@ -349,6 +351,7 @@ class Progress:
         self.bars = enabled and tty
         self.last: str | None = None
         self._bar_open = False
+        self._stepping = False
 
     def stage(self, text: str) -> None:
         """Announce a stage of the work; first raise an interrupt that arrived in the last
@@ -362,6 +365,9 @@ class Progress:
     def bar(self, done: int, total: int) -> None:
         """Draw a progress bar of ``done`` out of ``total`` steps (a march's ``progress`` callback)."""
         if not self.bars:
+            if self.enabled and not self._stepping:
+                self._stepping = True
+                print("  .. march: first steps done", file=sys.stderr, flush=True)
             return
         width = 40
         fill = int(width * done / max(total, 1))

@@ -11,9 +11,9 @@ Two schemes:
   linearisation about the undeflected blade at the mean collective) with the remaining
   nonlinear and time-varying terms evaluated explicitly at the last state: one linear
   solve per step, no iteration;
-* ``radau``: fixed-step Radau IIA of order 5 (:mod:`symrotor.radau`) with its step loop in
-  generated code, output at uniform azimuths from its collocation polynomial: the fast
-  route, for a fixed inflow.
+* ``radau``: Radau IIA of order 5 (:mod:`symrotor.radau`) with its step loop in generated
+  code, steps of at most ``step_deg`` that end on a gust's onset and end, output at uniform
+  azimuths by quintic Hermite interpolation: the fast route, for a fixed inflow.
 
 The inflow is held at its starting value, or follows the momentum law quasi-statically
 (``inflow_mode="quasi_static"``: after each step, lambda solves the momentum equation for
@@ -418,7 +418,9 @@ def _integrate(rm: RotorMarch, q, v, h: float, steps: int, scheme: Scheme, lin, 
                 progress(k + 1, steps)
         except ConvergenceError as exc:
             return out, f"{exc} (step {k + 1} of {steps}, t = {(k + 1) * h * tau_to_t:.4f} s)", False
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, Exception) as exc:  # CasADi's or NumPy's error for a signal in their code
+            if not interrupts.caused(exc):
+                raise
             done = len(out["iterations"])
             rm.lam = out["inflow"][-1]  # the inflow of the last step finished
             return out, f"interrupted at t = {done * h * tau_to_t:.4f} s (after step {done} of {steps})", True

@@ -289,7 +289,8 @@ class RadauIntegrator:
 
     def integrate(self, q0: np.ndarray, v0: np.ndarray, a0: np.ndarray, tau0: float, n_steps: int,
                   controls, air: np.ndarray, params: np.ndarray, phases: np.ndarray,
-                  progress=None, time_scale: float = 1.0, h: float | None = None) -> RadauRecord:
+                  progress=None, time_scale: float = 1.0, h: float | None = None,
+                  count: tuple[int, int] | None = None) -> RadauRecord:
         """March every blade ``n_steps`` steps from ``tau0``.
 
         Parameters
@@ -310,6 +311,9 @@ class RadauIntegrator:
             Seconds per unit tau, for the message of a step that fails.
         h : float, optional
             Step in tau; default ``options.step_deg``.
+        count : tuple of int, optional
+            ``(steps before, steps in all)`` of a march this integration is part of, so that
+            a message names the step of the whole march; default ``(0, n_steps)``.
 
         Returns
         -------
@@ -322,6 +326,7 @@ class RadauIntegrator:
         per = opt.steps_per_call
         x = np.stack([np.concatenate([q0[m], v0[m], np.tile(a0[m], 4), [tau0, h, phases[m]], controls, air,
                                       params[:, m]]) for m in range(nb)], axis=1)
+        before, total = count or (0, n_steps)
         out = {"q": [q0[None]], "v": [v0[None]], "stage_q": [], "stage_v": [], "residual": [], "corrections": []}
         stopped, done, interrupted = None, 0, False
         last = [m * (per // opt.jacobian_every) + per // opt.jacobian_every - 1 for m in range(nb)]
@@ -330,23 +335,29 @@ class RadauIntegrator:
                 xs, info = (np.asarray(o) for o in self.block(x))
                 with interrupts.deferred():  # a block of steps is recorded whole or not at all
                     take = min(per, n_steps - done)
-                    stopped = self._record(info, take, done, n_steps, (tau0, h, time_scale), out)
+                    stopped = self._record(info, take, done, (before, total), (tau0, h, time_scale), out)
                     done += take
                     x = xs[:, last]
                 if progress and stopped is None:
                     progress(done, n_steps)
-            except KeyboardInterrupt:
+            except (KeyboardInterrupt, Exception) as exc:  # CasADi's or NumPy's error for a signal in their code
+                if not interrupts.caused(exc):
+                    raise
                 finished = sum(len(r) for r in out["residual"])
-                stopped = f"interrupted at t = {(tau0 + finished * h) * time_scale:.4f} s (after step {finished} of {n_steps})"
+                stopped = (f"interrupted at t = {(tau0 + finished * h) * time_scale:.4f} s "
+                           f"(after step {before + finished} of {total})")
                 interrupted = True
         empty = {"stage_q": (0, nb, n, 3), "stage_v": (0, nb, n, 3), "residual": (0, nb), "corrections": (0, nb)}
         arrays = {k: np.concatenate(v) if v else np.zeros(empty[k]) for k, v in out.items()}
         nstep = len(arrays["residual"])
         return RadauRecord(tau=tau0 + h * np.arange(nstep + 1), stopped=stopped, interrupted=interrupted, **arrays)
 
-    def _record(self, info: np.ndarray, take: int, first: int, n_steps: int, clock: tuple, out: dict) -> str | None:
-        """Append the first ``take`` steps of a block's ``info`` to ``out`` up to a step that
-        failed, and say why it failed (``clock = (tau0, h, seconds per tau)`` for the message).
+    def _record(self, info: np.ndarray, take: int, first: int, numbering: tuple[int, int], clock: tuple,
+                out: dict) -> str | None:
+        """Append the first ``take`` steps of a block's ``info`` (its first step is this
+        integration's ``first``) to ``out`` up to a step that failed, and say why it failed:
+        the step of the march (``numbering = (steps before this integration, steps in all)``)
+        and its time (``clock = (tau0, h, seconds per tau)``).
 
         The steps are checked at once (NumPy over the block) rather than one by one: the
         check runs for every 30 steps of the fastest route."""
@@ -367,7 +378,8 @@ class RadauIntegrator:
             return None
         m = int(np.argmax(bad[good]))
         step = first + good + 1
-        where = f"Radau step {step} of {n_steps} (t = {(tau0 + step * h) * time_scale:.4f} s)"
+        before, total = numbering
+        where = f"Radau step {before + step} of {total} (t = {(tau0 + step * h) * time_scale:.4f} s)"
         if not finite[good, m]:
             return f"{where}: non-finite state of blade {m + 1}"
         if not bounded[good, m]:
@@ -408,7 +420,7 @@ class RadauIntegrator:
         for (a, b), count in zip(zip(edges[:-1], edges[1:]), counts):
             bar = (lambda k, _, base=done: progress(base + k, total)) if progress else None
             rec = self.integrate(q, v, acceleration(q, v, a), a, count, controls, air, params, phases, bar,
-                                 time_scale, h=(b - a) / count)
+                                 time_scale, h=(b - a) / count, count=(done, total))
             records.append(rec)
             done += count
             if rec.stopped is not None:

@@ -51,7 +51,7 @@ def write_march(directory: str | Path, res, case, model) -> dict:
         If the directory cannot be written (or holds other files).
     """
     tips = model.disc.tip_deflection(res.q)
-    meta = {"case": case.source, "stopped": res.stopped, "units": "SI; q nondimensional", "frames":
+    meta = {"case": str(Path(case.source).resolve()), "stopped": res.stopped, "units": "SI; q nondimensional", "frames":
             "root loads: rotating frame (x radial, y lead, z up), on the hub at the clamp; "
             "hub loads: hub frame (x aft, y advancing side, z up), moments about the hub centre"}
     arrays = {"t": res.t, "psi": res.psi, "q": res.q, "tip_w_over_R": tips["w_tip_over_R"],
@@ -74,7 +74,7 @@ def write_march(directory: str | Path, res, case, model) -> dict:
         return lambda path: path.write_text(texts[kind], encoding="utf-8")
 
     writers = {MARCH_FILES["npz"]: npz, MARCH_FILES["hub_csv"]: text("hub_csv"), MARCH_FILES["tip_csv"]: text("tip_csv")}
-    info = {"case": case.source, "steps": len(res.t) - 1, "completed": res.stopped is None, "stopped": res.stopped}
+    info = {"case": str(Path(case.source).resolve()), "steps": len(res.t) - 1, "completed": res.stopped is None, "stopped": res.stopped}
     paths = write_file_set(directory, writers, info)
     return {kind: paths[name] for kind, name in MARCH_FILES.items()}
 

@@ -138,7 +138,7 @@ def simulate(case: Case, revs: float, dpsi_deg: float = 2.0, start: str = "rest"
     else:
         begin = rest_start(case, progress)
     if progress is not None:
-        progress.stage(f"marching {revs:g} revolutions in {dpsi_deg:g} deg steps")
+        progress.stage(f"marching {revs:g} revolutions, output every {dpsi_deg:g} deg")
     callback = bar.bar if bar is not None else progress_bar or None
     try:
         result = march(begin.case, revs, dpsi_deg, start=begin.state, inflow=begin.inflow, progress=callback, **options)

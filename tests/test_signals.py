@@ -95,12 +95,15 @@ def _check_stopped(status, err, took, sig, stage_words):
     assert status == EXIT[sig], err
     assert took < PROMPT
     assert len(err) == 1 and err[0].startswith("symrotor: interrupted"), err
-    assert stage_words in err[0]
+    assert any(words in err[0] for words in stage_words), err
     assert ("SIGTERM" in err[0]) == (sig == signal.SIGTERM)
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
-@pytest.mark.parametrize("stage, after", [("building the trim NLP", 0.0), ("IPOPT from zero controls", 1.5)])
+# The IPOPT stage: from zero controls, or (when that solve has already failed on a loaded
+# machine) the continuation in mu, which runs IPOPT again.
+@pytest.mark.parametrize("stage, after", [(("building the trim NLP",), 0.0),
+                                          (("IPOPT from zero controls", "continuation"), 1.5)])
 def test_trim_stops_at_every_stage_and_writes_nothing(small, tmp_path, sig, stage, after):
     # IPOPT runs C++ that swallows Ctrl-C by itself: the trim of a thrust it cannot reach
     # would run on for seconds and then fail; stopped, it exits at once.
@@ -109,7 +112,7 @@ def test_trim_stops_at_every_stage_and_writes_nothing(small, tmp_path, sig, stag
     save = tmp_path / "state.json"
     save.write_text("the state of an earlier trim\n")
     child = Child("trim", small["hard"], "--save", save, "--json")
-    child.wait_for(stage)
+    child.wait_for(stage[0])
     status, out, err, took = child.stop(sig, after)
     _check_stopped(status, err, took, sig, stage)
     assert out == "" and list(tmp_path.iterdir()) == [save]  # no temporary file left either
@@ -121,7 +124,7 @@ def test_trim_interrupted_while_compiling_leaves_no_library_and_no_compiler(smal
     child = Child("trim", small["trim"], "--json", compiled=True, env={"SYMROTOR_CACHE": str(cache)})
     child.wait_for("compiling")
     status, out, err, took = child.stop(signal.SIGINT, 1.0)
-    _check_stopped(status, err, took, signal.SIGINT, "compiling")
+    _check_stopped(status, err, took, signal.SIGINT, ("compiling",))
     assert not list(cache.glob("*.so")) and not [p for p in cache.iterdir() if p.is_dir()]  # no library, no sources
     time.sleep(0.5)
     assert not _processes_mentioning(str(cache))  # every compiler process was killed
@@ -146,7 +149,7 @@ def test_periodic_newton_iterations_stop_and_write_nothing(small, tmp_path, sig)
     child = Child("simulate", small["fly"], "--scheme", "newmark", "--revs", 100, "--out", out_dir, "--json")
     child.wait_for("inflow iteration 1")
     status, out, err, took = child.stop(sig)
-    _check_stopped(status, err, took, sig, "inflow")
+    _check_stopped(status, err, took, sig, ("inflow",))
     assert out == "" and not out_dir.exists() and list(tmp_path.iterdir()) == []
 
 
@@ -154,10 +157,10 @@ def test_periodic_newton_iterations_stop_and_write_nothing(small, tmp_path, sig)
                                          (signal.SIGINT, "radau"), (signal.SIGTERM, "radau")])
 def test_march_stops_and_keeps_the_steps_it_finished(small, tmp_path, sig, scheme):
     out_dir = tmp_path / "march"
-    child = Child("simulate", small["fly"], "--scheme", scheme, "--revs", 2000 if scheme == "radau" else 100,
+    child = Child("simulate", small["fly"], "--scheme", scheme, "--revs", 2000,  # long enough to be stepping
                   "--out", out_dir, "--json")
-    child.wait_for("marching")
-    status, out, err, took = child.stop(sig, 2.0)
+    child.wait_for("march: first steps done")  # set-up can take seconds on a loaded machine
+    status, out, err, took = child.stop(sig, 0.5)
     assert status == EXIT[sig] and took < PROMPT, err
     assert len(err) == 1 and err[0].startswith("symrotor: interrupted at t = "), err
     assert f"samples up to there are in {out_dir}" in err[0]
@@ -180,10 +183,10 @@ def test_interrupted_march_replaces_an_old_set_whole(small, tmp_path):
                           env={**os.environ, "SYMROTOR_COMPILE": "0", "PYTHONPATH": str(ROOT)})
     assert done.returncode == 0, done.stderr
     old_steps = read_march_set(out_dir)[1]["steps"]
-    child = Child("simulate", small["fly"], "--scheme", "newmark", "--revs", 100, "--out", out_dir, "--json")
-    child.wait_for("marching")
-    status, out, err, _ = child.stop(signal.SIGINT, 2.0)
-    assert status == 130, err
+    child = Child("simulate", small["fly"], "--scheme", "newmark", "--revs", 2000, "--out", out_dir, "--json")
+    child.wait_for("march: first steps done")
+    status, out, err, _ = child.stop(signal.SIGINT, 0.5)
+    assert status == 130 and out, err
     _, manifest = read_march_set(out_dir)
     assert manifest["steps"] == json.loads(out)["steps"] != old_steps and not manifest["completed"]
 

@@ -171,6 +171,21 @@ def test_pure_tone_through_the_march_route(tmp_path, models_dir):
         assert point["peak_ms2"][d] == pytest.approx(spectrum[line, 1 + j], rel=2e-3)  # 90 samples a rev
     record = np.loadtxt(out["files"]["time_csv"], delimiter=",", skiprows=1)
     assert record.shape == (revs * per_rev, 4) and abs(record[:, 3].mean()) < 1e-9 * point["peak_ms2"]["z"]
+    assert out["end_mismatch"] < 1e-9 and out["note"] is None  # a periodic record
+
+
+def test_a_record_that_is_not_periodic_is_said_to_be(tmp_path, models_dir):
+    # A thrust that rises through the window (a transient): one period on it is 300 N above
+    # its start, 20 % of its range; the transform would wrap that step around, so it says so.
+    per_rev, revs = 90, 3
+    t = np.arange(revs * per_rev + 1) * (2 * math.pi / OMEGA) / per_rev
+    hub = {k: np.zeros_like(t) for k in LOADS}
+    hub["T"] = 5000.0 + 100.0 * t / t[per_rev] + 600.0 * np.cos(4 * OMEGA * t)
+    _write_march(tmp_path / "ramp", t, OMEGA * t, hub)
+    out = _json("vibration", "--march", tmp_path / "ramp", "--fuselage", models_dir / "fuselage_truss.toml")
+    window = hub["T"][:revs * per_rev]  # the three whole revolutions used
+    assert out["end_mismatch"] == pytest.approx(300.0 / np.ptp(window), rel=1e-9)
+    assert "not periodic" in out["note"]
 
 
 def test_periodic_route_equals_a_march_on_the_periodic_orbit(periodic, small_case, tmp_path):

@@ -11,7 +11,7 @@ import numpy as np
 from .. import interrupts
 from ..models import build_blade_model
 from ..cases import GUST_FIELDS, load_case
-from ..codegen import compile_default
+from ..codegen import compile_default, runs_compiled
 from ..errors import InputError
 from ..march import INFLOW_MODES
 from ..newmark import Scheme
@@ -27,7 +27,8 @@ HELP = "time march of the rotor: sudden or trimmed start, gusts (Radau IIA by de
 SCHEMES = {"radau": (Scheme(), "radau"), "newmark": (Scheme(), "implicit"), "hht": (Scheme.hht(-0.1), "implicit"),
            "paper": (Scheme(), "paper")}
 #: What each scheme is, in words (printed, and ``route`` in the JSON).
-ROUTES = {"radau": "Radau IIA (order 5, simplified Newton), fixed steps, output from its collocation polynomial",
+ROUTES = {"radau": "Radau IIA (order 5, simplified Newton), steps of at most --step-deg ending on the gust's edges, "
+                   "output by quintic Hermite interpolation",
           "newmark": "implicit Newmark (trapezoidal), exact Newton", "hht": "HHT-alpha (alpha = -0.1), exact Newton",
           "paper": "the paper's scheme: Newmark on a constant linear part, the rest explicit"}
 DEFAULT_REVS = 10.0
@@ -58,12 +59,12 @@ def add_arguments(p) -> None:
     p.add_argument("--dpsi-deg", type=option(Field(float, "deg", 0.0, 30.0, low_open=True)), default=2.0,
                    help="output spacing, deg of azimuth, and the step of newmark, hht and paper (default 2)")
     p.add_argument("--scheme", choices=tuple(SCHEMES), default=None,
-                   help="radau (Radau IIA, order 5, fixed steps of --step-deg; the default), newmark (beta 1/4, "
+                   help="radau (Radau IIA, order 5, steps of at most --step-deg; the default), newmark (beta 1/4, "
                         "gamma 1/2), hht (alpha -0.1) or the paper's explicit-RHS scheme; newmark by default with "
                         "--inflow quasi_static")
     p.add_argument("--step-deg", type=option(Field(float, "deg", 0.0, 90.0, low_open=True)),
                    default=RadauOptions().step_deg,
-                   help=f"radau's step, deg of azimuth, a multiple of --dpsi-deg (default {RadauOptions().step_deg:g})")
+                   help=f"radau's largest step, deg of azimuth (default {RadauOptions().step_deg:g})")
     p.add_argument("--inflow", choices=INFLOW_MODES, default="fixed", help="inflow during the march")
     p.add_argument("--gust-clock", type=option(Field(float, "s", 0.0, GUST_FIELDS["onset"].high)), default=0.0,
                    help="time of the march start on the gust's clock, s (e.g. 99 to start 1 s before a gust at 100 s)")
@@ -113,7 +114,8 @@ class SimulateOutput(JsonResult):
         tips = disc.tip_deflection(res.q)["w_tip_over_R"][-1]
         final = FinalState(simulated, math.degrees(float(res.psi[-1])) % 360, float(res.hub["T"][-1]),
                            float(res.inflow[-1]), [float(x) for x in tips])
-        return cls(args.case, sim.start.kind, scheme, ROUTES[scheme], compile_default(), args.inflow, dpsi, step,
+        return cls(args.case, sim.start.kind, scheme, ROUTES[scheme], runs_compiled(compile_default()), args.inflow,
+                   dpsi, step,
                    len(res.t) - 1, simulated, res.wall_time,
                    simulated / res.wall_time if res.wall_time else None,
                    float(np.mean(its)) if len(its) else 0.0, int(np.max(its)) if len(its) else 0,
@@ -154,13 +156,13 @@ def run(args, progress: Progress) -> SimulateOutput:
                    radau=RadauOptions(step_deg=step), announce=progress.stage)
     with interrupts.deferred():  # the steps computed are written, even on a second Ctrl-C
         files = write_march(args.out, sim.result, sim.start.case, build_blade_model(case.rotor.discretisation))
-    used = max(1, round(step / dpsi)) * dpsi if name == "radau" else dpsi
-    return SimulateOutput.of(args, name, dpsi, used, sim, files)
+    return SimulateOutput.of(args, name, dpsi, step if name == "radau" else dpsi, sim, files)
 
 
 def show(out: SimulateOutput) -> None:
     code = "compiled C" if out.compiled else "CasADi's virtual machine"
-    print(f"route: {out.scheme}: {out.route}; {out.step_deg:g} deg steps on {code}")
+    size = "at most " if out.scheme == "radau" else ""
+    print(f"route: {out.scheme}: {out.route}; steps of {size}{out.step_deg:g} deg on {code}")
     print(f"{out.case}: {out.steps} samples every {out.dpsi_deg:g} deg from {out.start}, "
           f"{out.simulated_s:.3f} s simulated in {out.wall_time_s:.2f} s "
           f"({out.realtime_ratio:.2f} x real time), {out.newton_iterations_mean:.2f} Newton iterations per step")

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from ..cabin_vibration import (DEFAULT_DAMPING, DEFAULT_POINTS, Airframe, CaseVibration, MarchVibration, airframe,
-                               case_vibration, march_vibration, write_march_vibration)
+                               case_vibration, march_vibration, periodicity_note, write_march_vibration)
 from ..cases import load_case
 from ..conventions import G0
 from ..errors import InputError
@@ -121,6 +121,8 @@ class MarchVibrationOutput(JsonResult):
     omega: float
     airframe: AirframeOutput
     points: list
+    end_mismatch: float
+    note: str | None
     files: dict
 
     @classmethod
@@ -135,7 +137,8 @@ class MarchVibrationOutput(JsonResult):
                                      p.total_value, list(p.comfort)))
         return cls(result.record.directory, result.record.case, result.record.stopped is None, TRANSIENT_ROUTE,
                    skip_revs, result.revolutions, result.count, result.count * dt, 1.0 / dt, 1.0 / (result.count * dt),
-                   result.omega, AirframeOutput.of(result.airframe), points, files)
+                   result.omega, AirframeOutput.of(result.airframe), points, result.end_mismatch,
+                   periodicity_note(result), files)
 
 
 def _points(text: str) -> tuple:
@@ -153,7 +156,11 @@ def _run_march(args) -> MarchVibrationOutput:
     if args.case is not None or args.trim or args.harmonics is not None:
         raise InputError("argument", "--march", "takes no case file, --trim or --harmonics (the march has its own)")
     skip = args.skip_revs
-    out = args.out or str(Path(args.march).resolve().parent / f"{Path(args.march).resolve().name}_vibration")
+    march_dir = Path(args.march).resolve()
+    out = Path(args.out).resolve() if args.out else march_dir.parent / f"{march_dir.name}_vibration"
+    if out == march_dir or march_dir in out.parents:
+        raise InputError("argument", "--out", f"must lie outside the march directory {args.march}, which holds "
+                                              "the march's own set of files")
     check_output(out, OUTPUTS["out"], "--out")
     result = march_vibration(args.march, args.fuselage, _points(args.points), _damping(args), skip)
     files = write_march_vibration(result, out, args.plot)
@@ -217,6 +224,8 @@ def _show_march(out: MarchVibrationOutput) -> None:
           + (f", after skipping {out.skip_revs}" if out.skip_revs else "") + f"), lines every "
           f"{out.frequency_resolution_hz:.3f} Hz" + ("" if out.march_completed else " (the march stopped early)"))
     print(f"transform: {out.transform}")
+    if out.note:
+        print(f"note: {out.note}")
     _show_airframe(out.airframe)
     print("peak acceleration, g:")
     for p in out.points:
