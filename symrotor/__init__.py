@@ -40,7 +40,8 @@ Application
     :mod:`~symrotor.simio` (march files), :mod:`~symrotor.cabin_vibration` (the cabin
     vibration of a case or a march: the drivers of ``symrotor vibration``),
     :mod:`~symrotor.plotting`, :mod:`symrotor.cli`
-    (the ``symrotor`` command: a harness and one module per command).
+    (the ``symrotor`` command: a harness and one module per command), :mod:`~symrotor.entry`
+    (its entry point: quiet signals while the command line loads).
 """
 
 __version__ = "0.1.0"

@@ -86,11 +86,14 @@ def recorded(terminate: bool = True) -> Iterator[None]:
 
 
 @contextmanager
-def deferred() -> Iterator[None]:
-    """Within the block an interrupt is only recorded; it is raised when the block ends.
+def deferred(raise_after: bool = True) -> Iterator[None]:
+    """Within the block an interrupt is only recorded; it is raised when the block ends
+    (``raise_after``) or left recorded for the caller to act on once its result is safe.
 
     For work that must finish once begun, such as writing the files of a march that has
-    already stopped. An interrupt recorded before the block is not raised again.
+    already stopped, or computing the loads of a march whose steps are done (the command
+    line writes them and then exits 130 or 143). An interrupt recorded before the block is
+    not raised again.
     """
     global _deferring
     before = _pending
@@ -99,5 +102,5 @@ def deferred() -> Iterator[None]:
         yield
     finally:
         _deferring -= 1
-    if _pending is not before and not _deferring:
+    if raise_after and _pending is not before and not _deferring:
         raise _pending

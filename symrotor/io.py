@@ -150,7 +150,9 @@ def check_output(path: str | Path, spec: Output, name: str) -> Path:
         raise InputError("argument", name, "must be a path (got an empty string)")
     target = resolved(path)
     try:
-        problem = _problem(target, spec)
+        dangling = Path(path).is_symlink() and not os.path.isdir(target.parent)
+        problem = (f"is a symbolic link to {target}, whose directory does not exist; refused (a link is written "
+                   "through, and its target's directories are not made)") if dangling else _problem(target, spec)
     except OSError as exc:
         problem = f"cannot be checked: {exc.strerror or exc}"
     if problem:

@@ -362,14 +362,15 @@ def _march_radau(rm: RotorMarch, q, v, revs: float, dpsi_deg: float, options: Ra
                                          (c.theta0, c.theta1c, c.theta1s), air, rm.p, rm.phase, progress,
                                          time_scale=1.0 / rm.rotor.omega)
     wall = time.perf_counter() - t0
-    keep = int(np.floor(record.tau[-1] / h_out + 1e-9)) + 1
-    psi_out = np.arange(keep) * h_out
-    flights = np.array([rm.flight(tau / rm.rotor.omega, rm.lam) for tau in record.tau]).T
-    qs, vs = dense_output(record, _equilibrium_accelerations(rm, record.q, record.v, record.tau, flights), psi_out)
-    step_of = np.clip(np.searchsorted(record.tau, psi_out[1:] - 1e-12) - 1, 0, None)
-    histories = {"q": list(qs), "v": list(vs), "a": list(np.zeros_like(qs)), "inflow": [rm.lam] * keep,
-                 "iterations": list(record.corrections.max(axis=1)[step_of]) if len(record.corrections) else []}
-    return _result(rm, histories, h_out, wall, record.stopped, equilibrium=True, interrupted=record.interrupted)
+    with interrupts.deferred(raise_after=False):  # the steps are done: an interrupt now keeps them
+        keep = int(np.floor(record.tau[-1] / h_out + 1e-9)) + 1
+        psi_out = np.arange(keep) * h_out
+        flights = np.array([rm.flight(tau / rm.rotor.omega, rm.lam) for tau in record.tau]).T
+        qs, vs = dense_output(record, _equilibrium_accelerations(rm, record.q, record.v, record.tau, flights), psi_out)
+        step_of = np.clip(np.searchsorted(record.tau, psi_out[1:] - 1e-12) - 1, 0, None)
+        histories = {"q": list(qs), "v": list(vs), "a": list(np.zeros_like(qs)), "inflow": [rm.lam] * keep,
+                     "iterations": list(record.corrections.max(axis=1)[step_of]) if len(record.corrections) else []}
+        return _result(rm, histories, h_out, wall, record.stopped, equilibrium=True, interrupted=record.interrupted)
 
 
 def _step(rm: RotorMarch, state: tuple, tau: float, h: float, scheme: Scheme, lin, tol: float,
@@ -430,21 +431,22 @@ def _integrate(rm: RotorMarch, q, v, h: float, steps: int, scheme: Scheme, lin, 
 def _result(rm: RotorMarch, histories: dict, h: float, wall: float, stopped: str | None,
             equilibrium: bool, interrupted: bool = False) -> MarchResult:
     """The march's result: the histories with the root and hub loads along them."""
-    n_t = len(histories["q"])
-    psi = np.arange(n_t) * h
-    t = psi * (1.0 / rm.rotor.omega)
-    q, v, a, lams = (np.array(histories[k]) for k in ("q", "v", "a", "inflow"))
-    flights = np.array([rm.flight(t[k], lams[k]) for k in range(n_t)]).T
-    if equilibrium:
-        # HHT satisfies equilibrium at t_{n+1+alpha} and the paper's scheme only approximately:
-        # loads from (q, v, a) at t_{n+1} need the acceleration in equilibrium there.
-        a = _equilibrium_accelerations(rm, q, v, psi, flights)
-    force, moment = _root_loads(rm, q, v, a, psi, flights)
-    comps = [paper_components(force[:, m], moment[:, m]) for m in range(rm.nb)]
-    hub = fixed_frame(comps, psi, rm.rotor.root_offset)
-    return MarchResult(t=t, psi=psi, q=q, v=v, a=a, inflow=lams, force=force, moment=moment, hub=hub,
-                       newton_iterations=np.array(histories["iterations"]), wall_time=wall, stopped=stopped,
-                       interrupted=interrupted)
+    with interrupts.deferred(raise_after=False):  # the steps are done: an interrupt now keeps them
+        n_t = len(histories["q"])
+        psi = np.arange(n_t) * h
+        t = psi * (1.0 / rm.rotor.omega)
+        q, v, a, lams = (np.array(histories[k]) for k in ("q", "v", "a", "inflow"))
+        flights = np.array([rm.flight(t[k], lams[k]) for k in range(n_t)]).T
+        if equilibrium:
+            # HHT satisfies equilibrium at t_{n+1+alpha} and the paper's scheme only approximately:
+            # loads from (q, v, a) at t_{n+1} need the acceleration in equilibrium there.
+            a = _equilibrium_accelerations(rm, q, v, psi, flights)
+        force, moment = _root_loads(rm, q, v, a, psi, flights)
+        comps = [paper_components(force[:, m], moment[:, m]) for m in range(rm.nb)]
+        hub = fixed_frame(comps, psi, rm.rotor.root_offset)
+        return MarchResult(t=t, psi=psi, q=q, v=v, a=a, inflow=lams, force=force, moment=moment, hub=hub,
+                           newton_iterations=np.array(histories["iterations"]), wall_time=wall, stopped=stopped,
+                           interrupted=interrupted)
 
 
 def _linear_part(rm: RotorMarch):

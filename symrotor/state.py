@@ -63,6 +63,8 @@ def _read(source: str) -> dict:
         data = json.loads(read_text(source))
     except json.JSONDecodeError as exc:
         raise InputError(source, "", f"not valid JSON: {exc}") from None
+    except RecursionError:
+        raise InputError(source, "", "nested too deeply to be a saved state") from None
     if not isinstance(data, dict):
         raise InputError(source, "", f"must be a JSON object (a state saved by symrotor trim --save), "
                                      f"not {type(data).__name__}")

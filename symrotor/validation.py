@@ -121,6 +121,8 @@ def load_toml(path: str | Path) -> dict:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(str(path), "", f"not valid TOML: {exc}") from None
+    except RecursionError:
+        raise InputError(str(path), "", "nested too deeply to be a symrotor file") from None
 
 
 def check_value(source: str, name: str, value: Any, spec: Field) -> Any:

@@ -222,3 +222,19 @@ def test_a_kill_at_any_instant_leaves_a_complete_set(tmp_path):
             assert np.all(np.load(target / name) == n + k)  # all three from the same generation
         generations.add(n)
     assert len(generations) > 1
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_while_the_command_line_loads_is_one_line(sig):
+    # Before the command line installs its handlers it imports CasADi, NumPy and SciPy (a
+    # few tenths of a second); a signal then exits at once with one line, no traceback.
+    proc = subprocess.Popen([sys.executable, "-m", "symrotor", "modes", str(ROOT / "models" / "rotor_4blade.toml")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)})
+    time.sleep(0.2)  # the interpreter is up; the imports are likely not done (if done, the same line follows)
+    proc.send_signal(sig)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == EXIT[sig], err
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("symrotor: interrupted"), err
+    assert out == ""

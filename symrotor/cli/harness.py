@@ -118,14 +118,14 @@ def case_argument(parser: argparse.ArgumentParser, text: str = "case file (TOML)
     parser.add_argument("case", help=text)
 
 
-def compiled_option(parser: argparse.ArgumentParser) -> None:
-    """``--compiled`` (the default) or ``--no-compiled``: the rotor commands' blade Functions as
-    generated C code, built once per model structure and cached on disk, or on CasADi's
-    virtual machine (no compiler needed, several times slower)."""
+def compiled_option(parser: argparse.ArgumentParser, default: str = "the default, unless $SYMROTOR_COMPILE=0") -> None:
+    """``--compiled`` or ``--no-compiled``: the rotor commands' blade Functions as generated C
+    code, built once per model structure and cached on disk, or on CasADi's virtual machine
+    (no compiler needed, several times slower); ``default`` says what happens without either."""
     parser.add_argument("--compiled", action=argparse.BooleanOptionalAction, default=None,
-                        help="run the blade equations as compiled C code, built once and cached "
-                             "(the default, unless $SYMROTOR_COMPILE=0; --no-compiled: CasADi's virtual "
-                             "machine, no compiler needed, several times slower)")
+                        help=f"run the blade equations as compiled C code, built once and cached "
+                             f"({default}; --no-compiled: CasADi's virtual machine, no compiler needed, "
+                             f"several times slower)")
 
 
 def build_parser(commands: dict[str, ModuleType], description: str) -> argparse.ArgumentParser:

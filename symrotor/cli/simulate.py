@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -32,6 +33,8 @@ ROUTES = {"radau": "Radau IIA (order 5, simplified Newton), steps of at most --s
           "newmark": "implicit Newmark (trapezoidal), exact Newton", "hht": "HHT-alpha (alpha = -0.1), exact Newton",
           "paper": "the paper's scheme: Newmark on a constant linear part, the rest explicit"}
 DEFAULT_REVS = 10.0
+#: Most output samples of a march (its histories are held in memory).
+MAX_SAMPLES = 5_000_000
 #: The output options, checked before the work starts: a new directory or a previous march's.
 OUTPUTS = {"out": MARCH_OUTPUT}
 #: How long a march may be: revolutions, or seconds.
@@ -139,6 +142,19 @@ def _revolutions(args, omega: float) -> float:
     return DEFAULT_REVS if args.revs is None else args.revs
 
 
+def _warn_if_the_gust_is_missed(case, clock: float, revs: float) -> None:
+    """One warning line when the case's gust lies outside the march (e.g. the shipped gust
+    cases marched from 0 s, whose gust arrives at 100 s: ``--gust-clock``)."""
+    if case.gust is None or case.flight_speed <= 0:  # a gust in hover is refused by the march itself
+        return
+    start, end = clock, clock + revs * 2 * math.pi / case.rotor.omega
+    onset, over = case.gust.onset, case.gust.onset + case.gust.duration(case.flight_speed)
+    if end <= onset or start >= over:
+        warnings.warn(f"the march covers {start:g}-{end:.3g} s on the gust clock and the gust {onset:g}-{over:.3g} s: "
+                      f"it never meets the gust (start it near the gust with --gust-clock {max(onset - 1, 0):g})",
+                      stacklevel=2)
+
+
 def run(args, progress: Progress) -> SimulateOutput:
     case = load_case(args.case)
     dpsi, step = args.dpsi_deg, args.step_deg
@@ -147,6 +163,12 @@ def run(args, progress: Progress) -> SimulateOutput:
         raise InputError("argument", "--duration" if args.duration is not None else "--revs",
                          f"must be at least one output step of {dpsi:g} deg ({dpsi / 360:g} revolutions, "
                          f"{2 * math.pi * dpsi / 360 / case.rotor.omega:.3g} s); got {revs:g} revolutions")
+    samples = round(revs * 360.0 / dpsi)
+    if samples > MAX_SAMPLES:  # the histories are held in memory: ~1 kB per sample for four blades
+        raise InputError("argument", "--dpsi-deg", f"{samples:.3g} output samples ({revs:g} revolutions every "
+                                                   f"{dpsi:g} deg): at most {MAX_SAMPLES:.0e}; march less or "
+                                                   "sample coarser")
+    _warn_if_the_gust_is_missed(case, args.gust_clock, revs)
     name = route(args.scheme, args.inflow)
     if name == "radau" and args.inflow == "quasi_static":
         raise InputError("argument", "--scheme", "radau holds the inflow fixed; a quasi-static inflow needs newmark or hht")

@@ -27,7 +27,8 @@ OUTPUTS = {"out": Output("directory")}
 
 
 def add_arguments(p) -> None:
-    compiled_option(p)
+    compiled_option(p, "compiled code only when it is already cached for the blade model, else CasADi's virtual "
+                       "machine at once (a first run answers in seconds); --compiled builds it")
     p.add_argument("case", nargs="?", default=None, help="case file (TOML); not with --march")
     p.add_argument("--march", default=None, metavar="DIR",
                    help="instead of a case: the output directory of 'symrotor simulate' (records and spectra)")
@@ -172,8 +173,9 @@ def run(args, progress: Progress) -> VibrationOutput | MarchVibrationOutput:
         return _run_march(args)
     if args.case is None:
         raise InputError("argument", "case", "missing: give a case file, or --march DIR")
-    if args.out is not None or args.plot or args.skip_revs:
-        raise InputError("argument", "--out", "--out, --plot and --skip-revs go with --march")
+    for name, given in (("--out", args.out is not None), ("--plot", args.plot), ("--skip-revs", args.skip_revs)):
+        if given:
+            raise InputError("argument", name, "goes with --march DIR (a march's records), not with a case file")
     case = load_case(args.case)
     if args.harmonics is not None:
         case = replace(case, harmonics=argument("--harmonics", args.harmonics,
