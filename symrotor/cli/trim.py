@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, fields
 
 from ..cases import load_case
@@ -63,11 +64,22 @@ class TrimOutput:
         return out
 
 
+#: Blade loading C_T / sigma above which stall matters: a mean blade lift coefficient
+#: 6 C_T / sigma of 0.9 (Johnson, Helicopter Theory, 1980, s. 2.4), with the retreating
+#: blade's sections well above it in forward flight.
+STALL_LOADING = 0.15
+
+
 def run(args, progress: Progress) -> TrimOutput:
     case = load_case(args.case)
     if case.trim is None:
         raise InputError(args.case, "trim", "missing table: the case has no trim targets")
     res = solve_trim(case, case.trim, progress, time_limit=args.time_limit)
+    loading = res.targets["CT"] / case.rotor.solidity
+    if loading > STALL_LOADING:  # the airfoil is linear: it does not stall, a real blade would
+        warnings.warn(f"blade loading C_T/sigma = {loading:.3f} (mean lift coefficient {6 * loading:.2f}) is above "
+                      f"{STALL_LOADING:g}, where a real rotor's blades begin to stall; the linear (Greenberg) "
+                      "airloads do not, so read this trim with care", stacklevel=2)
     if args.save:
         save_state(args.save, args.case, res.controls, res.inflow, res.response)
     return TrimOutput.of(args.case, res, args.save)
