@@ -31,7 +31,7 @@ def test_the_main_job_prints_seat_accelerations_in_g_and_the_comfort_band(monkey
     with contextlib.redirect_stdout(buf):
         assert main(args) == 0
     text = buf.getvalue()
-    assert "acceleration amplitude, g" in text and "port z" in text and "starboard z" in text
+    assert "acceleration amplitude (peak), g" in text and "port z" in text and "starboard z" in text
     comfort = text.split("ISO 2631-1", 1)[1].splitlines()[2:4]  # after the title and the header
     for line, seat in zip(comfort, ("port", "starboard")):
         name, _, _, _, a_v, labels = line.split(maxsplit=5)

@@ -22,6 +22,8 @@ from .harness import Field, JsonResult, Progress, argument, compiled_option, opt
 NAME = "vibration"
 HELP = "cabin acceleration at fuselage points (harmonics in g) and ISO 2631-1 ride comfort"
 
+#: Harmonics below this fraction of the largest amplitude are not printed in the table.
+SHOWN_FRACTION = 1e-4
 #: The output options, checked before the work starts (a directory written into).
 OUTPUTS = {"out": Output("directory")}
 
@@ -211,11 +213,18 @@ def show(out) -> None:
         print("note: the case's gust is transient; the periodic response ignores it (use simulate and --march)")
     _show_airframe(out.airframe)
     names = [p["point"] for p in out.points]
-    print(f"acceleration amplitude, g (1/rev = {out.rotor_frequency_hz:.3f} Hz):")
+    print(f"acceleration amplitude (peak), g (1/rev = {out.rotor_frequency_hz:.3f} Hz):")
     print("     n    f Hz" + "".join(f"{f'{name} {d}':>14}" for name in names for d in DIRECTIONS))
-    rows = zip(*(p["harmonics"][d] for p in out.points for d in DIRECTIONS))
+    rows = list(zip(*(p["harmonics"][d] for p in out.points for d in DIRECTIONS)))
+    largest = max((h["amplitude_g"] for row in rows for h in row), default=0.0)
+    quiet = []  # harmonics at round-off against the largest: listed, not printed as values
     for row in rows:
+        if max(h["amplitude_g"] for h in row) < SHOWN_FRACTION * largest:
+            quiet.append(str(row[0]["n"]))
+            continue
         print(f"  {row[0]['n']:>4}{row[0]['frequency_hz']:>8.2f}" + "".join(f"{h['amplitude_g']:>14.3g}" for h in row))
+    if quiet:
+        print(f"  (n = {', '.join(quiet)}: below {SHOWN_FRACTION:g} of the largest; all in --json)")
     _show_comfort(out.points)
     if out.code_note:
         print(f"note: {out.code_note}")
