@@ -12,7 +12,7 @@ import math
 from dataclasses import replace
 from pathlib import Path
 
-from common import out_directory
+from common import QUICK, out_directory
 from symrotor.models import build_blade_model
 from symrotor.io import write_text
 from symrotor.modes import natural_modes, steady_deflection
@@ -53,7 +53,7 @@ def collective_table(rotor) -> str:
 def convergence_table(rotor, theta_deg: float = 10.8) -> str:
     lines = ["| flap/lag/torsion modes | " + " | ".join(["flap 1", "lag 1", "flap 2", "torsion 1", "flap 3", "lag 2"]) + " |",
              "|---|" + "---|" * 6]
-    for n in range(1, 7):
+    for n in range(1, 4 if QUICK else 7):  # the quick form: up to 3 modes of each field
         nt = max(1, min(n, 4))
         disc = replace(rotor.discretisation, flap_modes=n, lag_modes=n, torsion_modes=nt)
         model = build_blade_model(disc)

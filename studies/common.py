@@ -6,6 +6,8 @@ import argparse
 import csv
 import io
 import math
+import os
+from dataclasses import replace
 from pathlib import Path
 
 from symrotor.errors import InputError
@@ -20,23 +22,42 @@ CASES = MODELS / "cases"
 #: the sudden start, long after the start transient has died (docs/theory.md, section 13).
 GUST_MARCH_START = 99.0
 
+#: The quick form of the studies, asked for by ``symrotor paper --quick`` through
+#: ``$SYMROTOR_PAPER_QUICK=1`` (:data:`symrotor.paper.QUICK_ENV`): the fewest harmonics the
+#: periodic solution allows, gust marches with coarser output and a shorter tail. A smoke
+#: test of every study, not the reproduction.
+QUICK = os.environ.get("SYMROTOR_PAPER_QUICK", "").strip() not in ("", "0")
+#: Seconds marched after the gust has passed: full and quick.
+GUST_TAIL_S = 0.5 if QUICK else 2.0
+#: Output spacing of the gust marches, deg of azimuth: full and quick.
+GUST_DPSI_DEG = 4.0 if QUICK else 2.0
 
-def march_through_gust(gust_case: str, trim_case: str, dpsi_deg: float = 2.0, method: str = "radau", **options):
+
+def study_case(name: str):
+    """The shipped case ``models/cases/<name>``; in the quick form with 2N + 1 harmonics."""
+    from symrotor.cases import load_case
+
+    case = load_case(CASES / name)
+    return replace(case, harmonics=2 * case.rotor.n_blades + 1) if QUICK else case
+
+
+def march_through_gust(gust_case: str, trim_case: str, dpsi_deg: float | None = None, method: str = "radau",
+                       **options):
     """Trim ``trim_case``, then march ``gust_case`` with those controls from the periodic state
-    at :data:`GUST_MARCH_START` through the gust and 2 s beyond.
+    at :data:`GUST_MARCH_START` through the gust and :data:`GUST_TAIL_S` beyond.
 
     ``gust_case`` and ``trim_case`` name files in ``models/cases/`` (same rotor and flight,
     the second with ``[trim]``); ``method`` (the fast Radau route by default; output every
-    ``dpsi_deg``) and ``options`` go to :func:`symrotor.simulation.simulate`.
+    ``dpsi_deg``, default :data:`GUST_DPSI_DEG`) and ``options`` go to :func:`symrotor.simulation.simulate`.
     Returns ``(case, result)``; the result's times start at 0, i.e. at the start time.
     """
-    from symrotor.cases import load_case
     from symrotor.simulation import simulate
 
-    case = load_case(CASES / gust_case)
-    duration = (case.gust.onset - GUST_MARCH_START) + case.gust.duration(case.flight_speed) + 2.0
+    dpsi_deg = GUST_DPSI_DEG if dpsi_deg is None else dpsi_deg
+    case = study_case(gust_case)
+    duration = (case.gust.onset - GUST_MARCH_START) + case.gust.duration(case.flight_speed) + GUST_TAIL_S
     revs = duration * case.rotor.omega / (2 * math.pi)
-    sim = simulate(case, revs, dpsi_deg, start="trim", trim_case=load_case(CASES / trim_case),
+    sim = simulate(case, revs, dpsi_deg, start="trim", trim_case=study_case(trim_case),
                    gust_time_offset=GUST_MARCH_START, method=method, **options)
     return sim.start.case, sim.result
 

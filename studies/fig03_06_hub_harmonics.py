@@ -17,8 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from common import CASES, markdown_table, out_directory, write_csv  # noqa: E402
-from symrotor.cases import load_case  # noqa: E402
+from common import markdown_table, out_directory, study_case, write_csv  # noqa: E402
 from symrotor.io import save_figure, write_text  # noqa: E402
 from symrotor.response import solve_periodic  # noqa: E402
 
@@ -45,7 +44,7 @@ def _bars(ax, series: dict, ylabel: str) -> None:
 def root_shear(rotor: str, out: Path) -> list:
     series, rows = {}, []
     for mu in MUS:
-        res = solve_periodic(load_case(CASES / f"{rotor}_mu{int(mu * 100):03d}.toml"))
+        res = solve_periodic(study_case(f"{rotor}_mu{int(mu * 100):03d}.toml"))
         amp = np.abs(res.blades[0].root_harmonics(N_SHOW)["S_z"])
         series[f"mu = {mu:.2f}"] = amp
         rows.append([mu, res.ct, res.inflow] + list(amp))
@@ -62,8 +61,8 @@ def root_shear(rotor: str, out: Path) -> list:
 
 def thrust_asymmetry(mu: float, out: Path) -> list:
     tag = f"mu{int(mu * 100):03d}"
-    sym = solve_periodic(load_case(CASES / f"rotor4_{tag}.toml"))
-    asym = solve_periodic(load_case(CASES / f"rotor4_asym_{tag}.toml"))
+    sym = solve_periodic(study_case(f"rotor4_{tag}.toml"))
+    asym = solve_periodic(study_case(f"rotor4_asym_{tag}.toml"))
     t_sym, t_asym = np.abs(sym.hub_harmonics()["T"]), np.abs(asym.hub_harmonics()["T"])
     fig_no = 5 if mu < 0.1 else 6
     fig, ax = plt.subplots(figsize=(7, 4))

@@ -22,9 +22,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from common import CASES, MODELS, out_directory, write_csv  # noqa: E402
+from common import MODELS, out_directory, study_case, write_csv  # noqa: E402
 from symrotor.cabin import CabinTransfer, hub_load_vector  # noqa: E402
-from symrotor.cases import load_case  # noqa: E402
 from symrotor.io import save_figure  # noqa: E402
 from symrotor.response import solve_periodic  # noqa: E402
 
@@ -34,7 +33,7 @@ FIGURES = ((7, "rotor4_mu005", 4), (8, "rotor4_mu015", 4), (9, "rotor4_asym_mu00
 
 def segments(case_file: str, n: int, h_frf) -> list[tuple[str, np.ndarray]]:
     """(label, complex acceleration at the outputs) per blade-root load harmonic."""
-    res = solve_periodic(load_case(CASES / f"{case_file}.toml"))
+    res = solve_periodic(study_case(f"{case_file}.toml"))
     contrib = res.hub_contributions()
     parts: dict[tuple[str, int], dict] = {}
     for load in LOADS:
@@ -51,7 +50,7 @@ def main() -> None:
     out = Path(ap.parse_args().out)
     cabin = CabinTransfer(MODELS / "fuselage_truss.toml", [("port", "z"), ("starboard", "z")])
     for fig_no, case_file, n in FIGURES:
-        omega = load_case(CASES / f"{case_file}.toml").rotor.omega
+        omega = study_case(f"{case_file}.toml").rotor.omega
         segs = segments(case_file, n, cabin.accelerance(n * omega)[0])
         fig, axes = plt.subplots(1, 2, figsize=(10, 4.6))
         rows = []

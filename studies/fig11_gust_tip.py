@@ -27,7 +27,7 @@ from symrotor.io import save_figure  # noqa: E402
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out", type=out_directory)
-    ap.add_argument("--dpsi-deg", type=float, default=2.0)
+    ap.add_argument("--dpsi-deg", type=float, default=None, help="output spacing, deg (default 2, quick form 4)")
     args = ap.parse_args()
     out = Path(args.out)
     case, res = march_through_gust("rotor4_gust_vertical_mu015.toml", "rotor4_mu015.toml", args.dpsi_deg,
@@ -50,7 +50,7 @@ def main() -> None:
     write_csv(out / "fig11_gust_tip.csv", ["t_s", "w_tip_over_R_blade1", "gust_m_s", "thrust_N"],
               [[a, b, c, d] for a, b, c, d in zip(t, tip, vg, res.hub["T"])])
     before = tip[t < case.gust.onset]
-    print(f"marched {t[-1] - t[0]:.2f} s ({len(t) - 1} samples of 2 deg) in {res.wall_time:.1f} s wall; tip w/R before the gust "
+    print(f"marched {t[-1] - t[0]:.2f} s ({len(t) - 1} samples) in {res.wall_time:.1f} s wall; tip w/R before the gust "
           f"{before.min():.4f}..{before.max():.4f}, peak in the gust {tip.max():.4f}; stopped: {res.stopped}")
 
 

@@ -59,7 +59,7 @@ def main() -> None:
                   [[f, a] for f, a in zip(freq, acc)])
         low = acc[freq < 20].max()
         four = acc[np.argmin(np.abs(freq - 4 * case.rotor.omega / (2 * np.pi)))]
-        print(f"Fig. {fig_no}: {res.t[-1] - res.t[0]:.2f} s marched ({len(res.t) - 1} samples of 2 deg) in {res.wall_time:.1f} s wall; peak below 20 Hz {low:.4g} m/s^2, "
+        print(f"Fig. {fig_no}: {res.t[-1] - res.t[0]:.2f} s marched ({len(res.t) - 1} samples) in {res.wall_time:.1f} s wall; peak below 20 Hz {low:.4g} m/s^2, "
               f"at 4/rev {four:.4g} m/s^2; stopped: {res.stopped}", flush=True)
 
 

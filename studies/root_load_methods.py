@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from common import CASES, markdown_table, out_directory
+from common import CASES, QUICK, markdown_table, out_directory
 from symrotor.models import build_blade_model
 from symrotor.cases import load_case
 from symrotor.codegen import compiling
@@ -31,7 +31,7 @@ def _with_disc(case, **changes):
 
 def methods_table(case) -> str:
     rows = []
-    for n in range(1, 6):
+    for n in range(1, 2 if QUICK else 6):  # the quick form: one mode of each field
         c = _with_disc(case, flap_modes=n, lag_modes=n, torsion_modes=min(n, 2))
         blade = solve_periodic(c).blades[0]
         s, m = blade.root_harmonics(5), blade.root_harmonics(5, "modal")
@@ -46,7 +46,7 @@ def methods_table(case) -> str:
 
 def ordering_table(case) -> str:
     rows = []
-    for name in ("rotor4_mu005.toml", "rotor4_mu015.toml"):
+    for name in ("rotor4_mu015.toml",) if QUICK else ("rotor4_mu005.toml", "rotor4_mu015.toml"):
         results = {}
         for ordering in ("full", "second_order"):
             c = _with_disc(load_case(CASES / name), ordering=ordering)

@@ -19,8 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from common import CASES, markdown_table, out_directory, write_csv
-from symrotor.cases import load_case
+from common import markdown_table, out_directory, study_case, write_csv
 from symrotor.io import write_text
 from symrotor.trim import TrimSpec, solve_trim
 
@@ -52,7 +51,7 @@ def main() -> None:
     out = Path(ap.parse_args().out)
     rows, errors = [], {}
     for (rotor, mu), paper in TABLE4.items():
-        case = load_case(CASES / f"{rotor}_mu{int(mu * 100):03d}.toml")
+        case = study_case(f"{rotor}_mu{int(mu * 100):03d}.toml")
         for name, spec in definitions(case, rotor).items():
             res = solve_trim(case, spec)
             ours = [math.degrees(v) for v in (res.controls.theta0, res.controls.theta1c, res.controls.theta1s)]

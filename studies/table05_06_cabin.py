@@ -19,8 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from common import CASES, MODELS, markdown_table, out_directory, write_csv
-from symrotor.cases import load_case
+from common import MODELS, markdown_table, out_directory, study_case, write_csv
 from symrotor.conventions import G0
 from symrotor.io import write_text
 from symrotor.response import solve_periodic
@@ -43,7 +42,7 @@ def main() -> None:
     for mu in (0.05, 0.15):
         for name in ("asym", "sym"):
             tag = f"rotor4_{'asym_' if name == 'asym' else ''}mu{int(mu * 100):03d}.toml"
-            case = load_case(CASES / tag)
+            case = study_case(tag)
             hub = solve_periodic(case).hub_harmonics()
             seats = [periodic_vibration(hub, case.rotor.omega, cabin, points, (1, 4)) for cabin in cabins]
             for j, n in enumerate((1, 4)):

@@ -542,7 +542,8 @@ def _command_args(work, command: str) -> list:
     return {"modes": ["modes", work.dir / "rotor.toml"], "response": ["response", case], "trim": ["trim", case],
             "stability": ["stability", case], "fuselage": ["fuselage", work.dir / "fuselage.toml"],
             "simulate": ["simulate", case, "--out", out / "march"],
-            "vibration": ["vibration", case, "--fuselage", work.dir / "fuselage.toml"]}[command]
+            "vibration": ["vibration", case, "--fuselage", work.dir / "fuselage.toml"],
+            "paper": ["paper", "--out", out / "paper"]}[command]
 
 
 def _bad_texts(spec: Field) -> list[str]:
