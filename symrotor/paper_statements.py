@@ -206,9 +206,9 @@ def _shear(t: Tables, rotor: str) -> tuple[np.ndarray, np.ndarray]:
 def _dominant(t: Tables, rotor: str) -> tuple[bool, dict]:
     mu, amp = _shear(t, rotor)
     largest = np.argmax(amp[:, 1:], axis=1) + 1
-    second = np.sort(amp[:, 1:], axis=1)[:, -2]
-    return bool(np.all(largest == 1)), {"mu": list(mu), "largest_harmonic": list(largest),
-                                        "ratio_1rev_to_next": list(amp[:, 1] / second)}
+    ratio = amp[:, 1] / np.max(amp[:, 2:], axis=1)
+    return bool(np.all(ratio >= 1.1)), {"mu": list(mu), "largest_harmonic": list(largest),
+                                        "ratio_1rev_to_next": list(ratio)}
 
 
 def _grows(t: Tables, rotor: str) -> tuple[bool, dict]:
@@ -219,7 +219,7 @@ def _grows(t: Tables, rotor: str) -> tuple[bool, dict]:
                                           "ratio_to_lowest_mu": list(s1 / s1[0])}
 
 
-DOMINANT_RULE = "at every mu, the 1/rev is the largest of the harmonics n >= 1"
+DOMINANT_RULE = "at every mu, the 1/rev exceeds every other harmonic n >= 1 by at least 10 % (a tie is not dominance)"
 GROWS_RULE = "the 1/rev amplitude rises at each step of mu (0.05 -> 0.10 -> 0.15)"
 
 

@@ -4,6 +4,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -188,8 +189,21 @@ def _vibration(tmp_path):
     return [case, "--fuselage", MODELS / "fuselage_truss.toml"], check
 
 
+def _paper(tmp_path):
+    def check(out):
+        # One study: its statement is decided from the FRF it wrote (the truss has many more
+        # modes below 60 Hz than one per 1/rev), the others are not checked.
+        assert [s["name"] for s in out["studies"]] == ["fig02_frf"] and out["failed"] == []
+        verdicts = {s["key"]: s for s in out["statements"]}
+        assert verdicts["frf_modal_density"]["verdict"] == "reproduced"
+        assert verdicts["frf_modal_density"]["numbers"]["resonances_0_60_hz"] >= 8
+        assert out["counts"]["not checked"] == len(verdicts) - 1
+        assert all(Path(out[k]).is_file() for k in ("report", "html"))
+    return ["--out", tmp_path / "paper", "--only", "fig02_frf"], check
+
+
 IN_PROCESS = {"modes": _modes, "response": _response, "trim": _trim, "stability": _stability,
-              "simulate": _simulate, "fuselage": _fuselage, "vibration": _vibration}
+              "simulate": _simulate, "fuselage": _fuselage, "vibration": _vibration, "paper": _paper}
 
 
 def test_every_subcommand_is_run_in_process():
