@@ -8,20 +8,24 @@ lists the PNG and CSV files. A study that fails is reported with its error and d
 the others. The exit status is 0 only if every study succeeded.
 
 Run: ``python studies/reproduce_all.py [--out DIR] [--only NAME ...] [--quick] [--json]``. It
-takes about 70 s on two cores with the compiled code cached, a few minutes more on the first
-run (without a C compiler CasADi's virtual machine is used).
+takes one to two minutes on two cores with the compiled code cached, a few minutes more on
+the first run (without a C compiler CasADi's virtual machine is used).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import out_directory  # noqa: E402
-from symrotor.paper import STUDIES, reproduce  # noqa: E402
+from symrotor.paper import STUDIES, STUDIES_VARIABLE, reproduce  # noqa: E402
+
+# These scripts, also when symrotor is installed as a package rather than from this checkout.
+os.environ.setdefault(STUDIES_VARIABLE, str(Path(__file__).resolve().parent))
 
 
 def main() -> int:

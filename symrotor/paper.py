@@ -48,6 +48,8 @@ STUDIES = (
     ("fig12_15_gust_spectra", "Figs 12-15: cabin acceleration spectra through gusts"),
     ("root_load_methods", "root loads: force summation against the modal method"),
 )
+#: The environment variable naming the studies' directory (for an installed package).
+STUDIES_VARIABLE = "SYMROTOR_STUDIES"
 #: The environment variable that asks the studies for their quick form.
 QUICK_ENV = "SYMROTOR_PAPER_QUICK"
 #: The files of a run that are not a study's.
@@ -111,8 +113,9 @@ class PaperRun:
 
 
 def studies_directory() -> Path:
-    """The ``studies/`` directory of the source checkout this package runs from (or of the
-    working directory's, for a package installed from a checkout).
+    """The ``studies/`` directory: ``$SYMROTOR_STUDIES`` (``studies/reproduce_all.py`` sets it
+    to its own), else that of the source checkout this package runs from, else the working
+    directory's (a package installed from a checkout, run from its root).
 
     Raises
     ------
@@ -120,7 +123,8 @@ def studies_directory() -> Path:
         If there is none (an installed package without its source tree).
     """
     beside = Path(__file__).resolve().parents[1] / "studies"
-    for path in (beside, Path.cwd() / "studies"):
+    given = [Path(os.environ[STUDIES_VARIABLE])] if os.environ.get(STUDIES_VARIABLE) else []
+    for path in (*given, beside, Path.cwd() / "studies"):
         if (path / "common.py").is_file() and (path / "reproduce_all.py").is_file():
             return path
     raise InputError("argument", "paper", f"the study scripts are not here ({beside}) nor in ./studies: run in "
