@@ -209,19 +209,40 @@ def load_case(path: str | Path) -> Case:
     InputError
         Naming the file, the field and the allowed range of the first bad value.
     """
+    return parse_case(load_toml(path), path)
+
+
+def parse_case(raw: dict, path: str | Path, rotor_raw: dict | None = None) -> Case:
+    """Validate a parsed case file into a Case (what :func:`load_case` does after reading).
+
+    Parameters
+    ----------
+    raw : dict
+        The parsed TOML of the case.
+    path : str or Path
+        The case file: messages name it, and the rotor and fuselage paths are relative to it.
+    rotor_raw : dict, optional
+        The parsed rotor file, instead of reading the one the case names (a sweep's case
+        with rotor fields changed); the case's ``rotor`` key still names its source.
+
+    Raises
+    ------
+    InputError
+        Naming the file, the field and the allowed range of the first bad value.
+    """
     path = Path(path)
     source = str(path)
-    raw = load_toml(path)
     for key in raw:
         if key not in TOP_LEVEL:
             raise InputError(source, key, "unknown key; allowed: " + ", ".join(TOP_LEVEL))
     if "rotor" not in raw:
         raise InputError(source, "rotor", "missing (path of the rotor file, relative to this file)")
     rotor_path = path.parent / check_value(source, "rotor", raw["rotor"], Field(str))
-    if not os.path.lexists(rotor_path):
+    if rotor_raw is None and not os.path.lexists(rotor_path):
         raise InputError(source, "rotor", f"rotor file {rotor_path} not found")
     overrides = check_tables(source, "overrides", raw.get("overrides", []))
-    rotor = parse_rotor(load_toml(rotor_path), str(rotor_path), overrides, source)
+    rotor_raw = load_toml(rotor_path) if rotor_raw is None else rotor_raw
+    rotor = parse_rotor(rotor_raw, str(rotor_path), overrides, source)
     fuselage = _fuselage_path(source, path, raw) if "fuselage" in raw else None
 
     flight = _table(source, raw, "flight", FLIGHT_FIELDS)

@@ -377,6 +377,16 @@ class Progress:
         sys.stderr.flush()
         self._bar_open = True
 
+    def status(self, text: str) -> None:
+        """A status line (a sweep's cases done): redrawn in place on a terminal, else a stage line
+        of its own when stage lines are printed."""
+        if self.bars:
+            sys.stderr.write(f"\r  {text}\033[K")
+            sys.stderr.flush()
+            self._bar_open = True
+        elif self.enabled:
+            print(f"  .. {text}", file=sys.stderr, flush=True)
+
     def close(self) -> None:
         """End a progress bar's line."""
         if self._bar_open:

@@ -1,5 +1,6 @@
 """The ``symrotor`` command: JSON contract, plots and clean failures."""
 
+import csv
 import json
 import math
 import subprocess
@@ -188,7 +189,26 @@ def _vibration(tmp_path):
     return [case, "--fuselage", MODELS / "fuselage_truss.toml"], check
 
 
-IN_PROCESS = {"modes": _modes, "response": _response, "trim": _trim, "stability": _stability,
+def _sweep(tmp_path):
+    _, case = _small_case(tmp_path, blade=STIFF_BLADE, **HOVER_8_DEG)
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text(f'case = "{case.name}"\n[vary.grid]\ncontrols.theta0_deg = [6.0, 8.0]\n')
+
+    def check(out):
+        # Each row in hover against blade-element momentum theory at its collective and inflow, 1 %.
+        assert (out["cases"], out["ran"], out["failed"]) == (2, 2, 0)
+        rotor = load_case(case).rotor
+        with open(out["table"]) as fh:
+            rows = list(csv.DictReader(fh))
+        for row in rows:
+            theta0 = math.radians(float(row["controls.theta0_deg"]))
+            ct = hover_thrust_coefficient(rotor, theta0, float(row["inflow"]))
+            assert float(row["CT"]) == pytest.approx(ct, rel=0.01)
+        assert float(rows[1]["CT"]) > float(rows[0]["CT"])
+    return [sweep, "--out", tmp_path / "sweep", "--no-compiled"], check
+
+
+IN_PROCESS = {"sweep": _sweep, "modes": _modes, "response": _response, "trim": _trim, "stability": _stability,
               "simulate": _simulate, "fuselage": _fuselage, "vibration": _vibration}
 
 

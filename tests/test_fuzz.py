@@ -46,8 +46,10 @@ import symrotor.cli.modes as cli_modes
 import symrotor.cli.response as cli_response
 import symrotor.cli.simulate as cli_simulate
 import symrotor.cli.stability as cli_stability
+import symrotor.cli.sweep as cli_sweep
 import symrotor.cli.trim as cli_trim
 import symrotor.simulation as simulation
+import symrotor.sweeprun as sweeprun
 from symrotor import cases, rotordata, state
 from symrotor.cli import build_parser, main
 from symrotor.fe import model as fe_model
@@ -74,7 +76,8 @@ def trapped_solvers():
     patch = pytest.MonkeyPatch()
     for module, name in ((cli_modes, "rotating_modes"), (cli_response, "solve_periodic"), (cli_response, "solve_checked"),
                          (cli_trim, "solve_trim"), (cli_stability, "rotor_floquet"), (cli_fuselage, "fuselage_survey"),
-                         (simulation, "solve_periodic"), (simulation, "solve_trim"), (simulation, "march")):
+                         (simulation, "solve_periodic"), (simulation, "solve_trim"), (simulation, "march"),
+                         (sweeprun, "solve_periodic"), (sweeprun, "solve_trim")):
         patch.setattr(module, name, trap)
     yield
     patch.undo()
@@ -257,6 +260,7 @@ def work(tmp_path_factory):
     with open(MODELS / "fuselage_truss.toml", "rb") as fh:
         fuselage = tomllib.load(fh)
     (d / "fuselage.toml").write_text(dump_toml(fuselage))
+    (d / "sweep.toml").write_text('case = "case.toml"\n[vary.grid]\nflight.mu = [0.05, 0.1]\n')
     st_case = cases.load_case(d / "case.toml")
     saved = _state(st_case, d / "state.json")
     return SimpleNamespace(dir=d, outputs=outputs, rotor=rotor, case=case, fuselage=fuselage, state=saved,
@@ -542,7 +546,8 @@ def _command_args(work, command: str) -> list:
     return {"modes": ["modes", work.dir / "rotor.toml"], "response": ["response", case], "trim": ["trim", case],
             "stability": ["stability", case], "fuselage": ["fuselage", work.dir / "fuselage.toml"],
             "simulate": ["simulate", case, "--out", out / "march"],
-            "vibration": ["vibration", case, "--fuselage", work.dir / "fuselage.toml"]}[command]
+            "vibration": ["vibration", case, "--fuselage", work.dir / "fuselage.toml"],
+            "sweep": ["sweep", work.dir / "sweep.toml", "--out", out / "sweep"]}[command]
 
 
 def _bad_texts(spec: Field) -> list[str]:
@@ -648,8 +653,8 @@ def test_every_output_option_refuses_a_path_it_cannot_write_before_any_work(work
     rotor, case, fus = work.dir / "rotor.toml", work.dir / "case.toml", work.dir / "fuselage.toml"
     options = [(["modes", rotor], "--plot", "file", ".png"), (["fuselage", fus], "--plot", "file", ".png"),
                (["fuselage", fus], "--export-bdf", "file", ".bdf"), (["trim", case], "--save", "file", ".json"),
-               (["simulate", case], "--out", "directory", "")]
-    declared = {(m.NAME, "--" + dest.replace("_", "-")) for m in (cli_modes, cli_trim, cli_fuselage, cli_simulate)
+               (["simulate", case], "--out", "directory", ""), (["sweep", work.dir / "sweep.toml"], "--out", "directory", "")]
+    declared = {(m.NAME, "--" + dest.replace("_", "-")) for m in (cli_modes, cli_trim, cli_fuselage, cli_simulate, cli_sweep)
                 for dest in m.OUTPUTS}
     assert declared == {(args[0], opt) for args, opt, _, _ in options}  # every output option of every command
     fixtures = _output_fixtures(work)

@@ -1,0 +1,353 @@
+"""Running a sweep (:mod:`symrotor.sweep`): cases in local processes, each kept as it finishes.
+
+Every finished case is one JSON file ``DIR/cases/KEY.json`` (``KEY`` the hash of its
+resolved inputs), written atomically by the process that ran it; a run of the same sweep
+skips the cases whose files exist, so an interrupted sweep resumes where it stopped and a
+finished case is never run again. A case that fails (no convergence, a value the files
+refuse) is a file too, with its reason. The table ``DIR/results.csv`` (and
+``DIR/results.parquet`` when pyarrow is installed) is rebuilt from the case files, in the
+sweep's order, so it does not depend on how the cases were spread over processes.
+"""
+
+from __future__ import annotations
+
+import csv
+import fcntl
+import io
+import json
+import math
+import multiprocessing
+import os
+import signal
+import time
+from concurrent.futures import FIRST_COMPLETED, BrokenExecutor, ProcessPoolExecutor, wait
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Iterator
+
+from . import interrupts
+from .cases import Case, parse_case
+from .codegen import compiling
+from .errors import InputError, SymrotorError
+from .harmonics import as_list
+from .io import write_text
+from .response import solve_periodic
+from .sweep import CasePlan, Sweep
+from .targets import CONTROL_NAMES
+from .trim import solve_trim
+
+__all__ = ["CASES", "LOCK", "MEMBERS", "SweepRun", "exclusive", "finished_cases", "run_sweep", "table_rows", "write_tables"]
+
+#: The directory of the case files inside the output directory.
+CASES = "cases"
+#: Columns before the parameters and after them, before the results.
+LEAD, STATUS = ("index", "case"), ("converged", "reason", "wall_time_s")
+
+_frames: dict = {}
+
+
+@dataclass(frozen=True)
+class SweepRun:
+    """What a run of a sweep did.
+
+    Attributes
+    ----------
+    total : int
+        Cases of the sweep (distinct inputs).
+    skipped : int
+        Cases already finished by an earlier run.
+    ran : int
+        Cases run now.
+    failed : int
+        Cases of the sweep that failed (earlier runs' included).
+    wall_time_s : float
+        Wall time of this run, s.
+    files : dict
+        The tables written (:func:`write_tables`).
+    """
+
+    total: int
+    skipped: int
+    ran: int
+    failed: int
+    wall_time_s: float
+    files: dict
+
+
+def _finite(value):
+    """A float, or None for one that is not finite (JSON has no NaN)."""
+    value = float(value)
+    return value if math.isfinite(value) else None
+
+
+def _harmonic_columns(prefix: str, coeffs) -> dict:
+    """``PREFIX_n_amp`` and ``PREFIX_n_phase_deg`` of complex harmonics 0..N."""
+    out = {}
+    for row in as_list(coeffs):
+        out[f"{prefix}_{row['n']}_amp"] = _finite(row["amplitude"])
+        out[f"{prefix}_{row['n']}_phase_deg"] = _finite(row["phase_deg"])
+    return out
+
+
+def response_columns(response) -> dict:
+    """The scalar results of a periodic response: controls (deg), inflow, C_T and the hub-load
+    harmonics (``hub_T_1_amp`` in N, moments in N m, phases in deg)."""
+    case = response.case
+    out = {f"{k}_deg": _finite(math.degrees(getattr(case.controls, k))) for k in CONTROL_NAMES}
+    out.update(inflow=_finite(response.inflow), CT=_finite(response.ct))
+    for load, coeffs in response.hub_harmonics().items():
+        out.update(_harmonic_columns(f"hub_{load}", coeffs))
+    return out
+
+
+def vibration_columns(points: list) -> dict:
+    """Seat-acceleration harmonics (``port_z_1_g``: amplitude in g, n = 1 .. 2N + 1), ISO 2631-1
+    weighted r.m.s. (m/s^2), total value ``a_v`` and comfort of every point."""
+    out = {}
+    for p in points:
+        block = p.to_json()
+        for d, rows in block["harmonics"].items():
+            for h in rows:
+                out[f"{p.point}_{d}_{h['n']}_g"] = _finite(h["amplitude_g"])
+        for d, v in block["weighted_rms_ms2"].items():
+            out[f"{p.point}_weighted_rms_{d}_ms2"] = _finite(v)
+        out[f"{p.point}_a_v_ms2"] = _finite(block["total_value_ms2"])
+        out[f"{p.point}_comfort"] = " / ".join(block["comfort"])
+    return out
+
+
+def _airframe(task: dict, case: Case):
+    """The airframe of the vibration, built once per process for each fuselage and points."""
+    from .cabin_vibration import airframe
+    vib = task["vibration"]
+    path = vib["fuselage"] or case.fuselage
+    key = (path, tuple(vib["points"]), vib["damping"])
+    if key not in _frames:
+        _frames[key] = airframe(vib["fuselage"], case, tuple(vib["points"]), vib["damping"])
+    return _frames[key]
+
+
+def _solve(case: Case, task: dict, compiled: bool) -> dict:
+    """Run what the sweep asks of one case; its result columns."""
+    if task["vibration"] is not None:
+        from .cabin_vibration import case_vibration
+        result = case_vibration(case, _airframe(task, case), trim=task["run"] == "trim", compiled=compiled)
+        return {**response_columns(result.response), **vibration_columns(result.points)}
+    if task["run"] == "trim":
+        res = solve_trim(case, case.trim)
+        return {**response_columns(res.response), "trim_iterations": res.iterations,
+                "trim_violation": _finite(res.constraint_violation)}
+    return response_columns(solve_periodic(case))
+
+
+def run_case(plan: CasePlan, task: dict, case_path: str, out_dir: str, compiled: bool) -> dict:
+    """Run one case and write its file atomically; return its record.
+
+    Every error but an interrupt is the case's failure, with its reason.
+    """
+    t0 = time.perf_counter()
+    record = {"key": plan.key, "index": plan.index, "values": plan.values, "converged": False, "reason": "",
+              "results": {}, "pid": os.getpid()}
+    try:
+        case = parse_case(plan.case_raw, case_path, plan.rotor_raw)
+        with compiling(compiled):
+            record["results"] = _solve(case, task, compiled)
+        record["converged"] = True
+    except Exception as exc:
+        if interrupts.caused(exc):
+            raise
+        record["reason"] = str(exc) or type(exc).__name__
+    record["wall_time_s"] = time.perf_counter() - t0
+    write_text(Path(out_dir) / CASES / f"{plan.key}.json", json.dumps(record, allow_nan=False) + "\n")
+    return record
+
+
+def finished_cases(out_dir: str | Path, sweep: Sweep) -> dict[str, dict]:
+    """The records of the sweep's cases already in ``DIR/cases`` (unreadable ones left out, to be run)."""
+    found = {}
+    for plan in sweep.cases:
+        path = Path(out_dir) / CASES / f"{plan.key}.json"
+        if plan.key in found or not path.is_file():
+            continue
+        try:
+            found[plan.key] = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            continue
+    return found
+
+
+#: The lock file of an output directory a sweep is running in.
+LOCK = "sweep.lock"
+#: What a sweep's output directory holds.
+MEMBERS = (CASES, LOCK, "results.csv", "results.parquet")
+
+
+@contextmanager
+def exclusive(out_dir: str | Path) -> Iterator[None]:
+    """Hold the output directory for one run: a second run there at the same time is refused
+    (it would run the same cases), and temporary files that a killed run left are removed.
+
+    Raises
+    ------
+    InputError
+        If another sweep holds the directory.
+    """
+    out_dir = Path(out_dir)
+    (out_dir / CASES).mkdir(parents=True, exist_ok=True)
+    fd = os.open(out_dir / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        os.close(fd)
+        raise InputError("argument", "--out", f"{out_dir} is in use by another sweep running there") from None
+    try:
+        for tmp in (out_dir / CASES).glob(".*.json*"):  # a case file a killed process did not finish writing
+            tmp.unlink(missing_ok=True)
+        yield
+    finally:
+        os.close(fd)
+
+
+def _worker_init() -> None:
+    """A worker leaves Ctrl-C to the parent, which stops the workers itself."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _stop(executor: ProcessPoolExecutor) -> None:
+    """Stop the workers at once (the case each was running is lost; the finished ones are on disk)."""
+    # The executor has no public way to end running tasks: terminate its processes.
+    for proc in list(getattr(executor, "_processes", {}).values()):
+        if proc.is_alive():
+            proc.terminate()
+    executor.shutdown(wait=True, cancel_futures=True)
+
+
+def _in_pool(todo: list, args: tuple, workers: int, done: Callable[[dict], None]) -> None:
+    """Run ``todo`` in ``workers`` processes, calling ``done`` with each record as it comes."""
+    executor = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=_worker_init)
+    try:
+        futures = {executor.submit(run_case, plan, *args) for plan in todo}
+        while futures:
+            ready, futures = wait(futures, timeout=0.5, return_when=FIRST_COMPLETED)
+            interrupts.check()
+            for future in ready:
+                done(future.result())
+    except BaseException as exc:
+        _stop(executor)
+        if isinstance(exc, BrokenExecutor):
+            raise SymrotorError(f"a worker process died ({exc}); the finished cases are kept: run the same "
+                                "command again to resume") from None
+        raise
+    executor.shutdown(wait=True)
+
+
+def run_sweep(sweep: Sweep, out_dir: str | Path, workers: int = 1, compiled: bool = False,
+              report: Callable[[int, int, int, int, float], None] | None = None) -> SweepRun:
+    """Run the cases of ``sweep`` not yet finished in ``out_dir``, then rebuild its tables.
+
+    Parameters
+    ----------
+    sweep : Sweep
+    out_dir : str or Path
+        The output directory (``cases/`` and the tables).
+    workers : int
+        Processes; 1 runs the cases in this process.
+    compiled : bool
+        Whether the blade Functions run as compiled code (built once, shared through the cache).
+    report : callable, optional
+        ``report(done, failed, total, ran, elapsed_s)`` after each case.
+
+    Returns
+    -------
+    SweepRun
+    """
+    with exclusive(out_dir):
+        t0 = time.perf_counter()
+        records = finished_cases(out_dir, sweep)
+        skipped = len(records)
+        _run_todo(sweep, out_dir, workers, compiled, records, report)
+        failed = sum(not r["converged"] for r in records.values())
+        return SweepRun(len({p.key for p in sweep.cases}), skipped, len(records) - skipped, failed,
+                        time.perf_counter() - t0, write_tables(sweep, out_dir))
+
+
+def _run_todo(sweep: Sweep, out_dir: str | Path, workers: int, compiled: bool, records: dict, report) -> None:
+    """Run the cases without a record, adding their records to ``records`` as they finish."""
+    t0 = time.perf_counter()
+    skipped = len(records)
+    todo = list({p.key: p for p in sweep.cases if p.key not in records}.values())
+    total = len({p.key for p in sweep.cases})
+    args = (sweep.task(), sweep.case_path, str(out_dir), compiled)
+
+    def done(record: dict) -> None:
+        records[record["key"]] = record
+        if report:
+            failed = sum(not r["converged"] for r in records.values())
+            report(len(records), failed, total, len(records) - skipped, time.perf_counter() - t0)
+
+    if report:
+        report(len(records), sum(not r["converged"] for r in records.values()), total, 0, 0.0)
+    if todo and (workers == 1 or compiled):
+        # With compiled code the first case builds it (once, into the cache) before the workers load it.
+        done(run_case(todo.pop(0), *args))
+    if workers == 1 or len(todo) <= 1:
+        for plan in todo:
+            done(run_case(plan, *args))
+    else:
+        _in_pool(todo, args, min(workers, len(todo)), done)
+
+
+def table_rows(sweep: Sweep, records: dict) -> tuple[list, list]:
+    """The columns and rows of the table: one row per case of the sweep, in its order."""
+    rows, result_keys = [], {}
+    for plan in sweep.cases:
+        rec = records.get(plan.key)
+        if rec is None:
+            continue
+        row = {"index": plan.index, "case": plan.key, **plan.values, "converged": rec["converged"],
+               "reason": rec["reason"], "wall_time_s": rec["wall_time_s"], **rec["results"]}
+        result_keys.update(dict.fromkeys(rec["results"]))
+        rows.append(row)
+    return [*LEAD, *sweep.parameters, *STATUS, *result_keys], rows
+
+
+def _csv_text(columns: list, rows: list) -> str:
+    """The table as CSV (empty cells for missing values, floats as Python writes them)."""
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(columns)
+    for row in rows:
+        writer.writerow(["" if row.get(c) is None else repr(row[c]) if isinstance(row[c], float) else row[c]
+                         for c in columns])
+    return buf.getvalue()
+
+
+def _write_parquet(target: Path, columns: list, rows: list) -> bool:
+    """Write the table as Parquet if pyarrow is installed; whether it was."""
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError:
+        return False
+    from .io import atomic_path
+    table = pa.table({c: [row.get(c) for row in rows] for c in columns})
+    with atomic_path(target) as tmp:
+        pq.write_table(table, tmp)
+    return True
+
+
+def write_tables(sweep: Sweep, out_dir: str | Path) -> dict[str, str]:
+    """Rebuild ``results.csv`` (and ``results.parquet`` with pyarrow) from the case files.
+
+    Returns
+    -------
+    dict
+        ``{"csv": path, "parquet": path or None}``.
+    """
+    out_dir = Path(out_dir)
+    columns, rows = table_rows(sweep, finished_cases(out_dir, sweep))
+    write_text(out_dir / "results.csv", _csv_text(columns, rows))
+    parquet = out_dir / "results.parquet"
+    return {"csv": str(out_dir / "results.csv"),
+            "parquet": str(parquet) if _write_parquet(parquet, columns, rows) else None}
