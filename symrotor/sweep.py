@@ -70,7 +70,7 @@ BLADE_OVERRIDE_FIELDS = {**BLADE_FIELDS, **FREQUENCY_FIELDS, "pitch_offset_deg":
 
 @dataclass(frozen=True)
 class CasePlan:
-    """One case of a sweep: its values and its resolved inputs.
+    """One case of a sweep.
 
     Attributes
     ----------
@@ -80,15 +80,11 @@ class CasePlan:
         Parameter name to value.
     key : str
         Hash of the resolved inputs (case, rotor, fuselage and task): the case file's name.
-    case_raw, rotor_raw : dict
-        The case and rotor files' tables with the values applied.
     """
 
     index: int
     values: dict
     key: str
-    case_raw: dict
-    rotor_raw: dict
 
 
 @dataclass(frozen=True)
@@ -108,6 +104,8 @@ class Sweep:
     parameters : list of str
         The names varied, in the order of the table's columns.
     cases : list of CasePlan
+    base : tuple of dict
+        The parsed base case and rotor files.
     """
 
     source: str
@@ -116,10 +114,15 @@ class Sweep:
     vibration: dict | None
     parameters: list
     cases: list
+    base: tuple = ({}, {})
 
     def task(self) -> dict:
         """What every case runs (part of each case's hash)."""
         return {"run": self.run, "vibration": self.vibration}
+
+    def inputs(self, plan: CasePlan) -> tuple[dict, dict]:
+        """The case and rotor files' tables of ``plan`` (:func:`case_inputs`)."""
+        return case_inputs(*self.base, plan.values)
 
 
 def parameter_spec(source: str, name: str, n_blades: int) -> Field:
@@ -370,14 +373,15 @@ def load_sweep(path: str | Path) -> Sweep:
     count = int(np.prod([len(a) for a in axes]))
     if count > MAX_CASES:
         raise InputError(source, "vary", f"defines {count} cases, more than {MAX_CASES}")
-    sweep = Sweep(source, str(case_path), top["run"], vibration, names, [])
+    case_raw = load_toml(case_path)
+    sweep = Sweep(source, str(case_path), top["run"], vibration, names, [],
+                  (case_raw, load_toml(case_path.parent / case_raw["rotor"])))
     return replace(sweep, cases=_plans(sweep, case_path, names, axes))
 
 
 def _plans(sweep: Sweep, case_path: Path, names: list, axes: list) -> list[CasePlan]:
-    """Every case: the product of the axes, its files' tables and its hash."""
-    case_raw = load_toml(case_path)
-    rotor_raw = load_toml(case_path.parent / case_raw["rotor"])
+    """Every case: the product of the axes and the hash of its resolved inputs."""
+    case_raw = sweep.base[0]
     fuselage = None
     if sweep.vibration is not None:
         fuselage = sweep.vibration["fuselage"] or (
@@ -386,6 +390,5 @@ def _plans(sweep: Sweep, case_path: Path, names: list, axes: list) -> list[CaseP
     plans = []
     for index, combo in enumerate(itertools.product(*axes)):
         values = dict(zip(names, itertools.chain(*combo)))
-        c, r = case_inputs(case_raw, rotor_raw, values)
-        plans.append(CasePlan(index, values, input_key(c, r, extra), c, r))
+        plans.append(CasePlan(index, values, input_key(*sweep.inputs(CasePlan(index, values, "")), extra)))
     return plans

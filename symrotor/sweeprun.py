@@ -33,7 +33,7 @@ from .errors import InputError, SymrotorError
 from .harmonics import as_list
 from .io import write_text
 from .response import solve_periodic
-from .sweep import CasePlan, Sweep
+from .sweep import CasePlan, Sweep, case_inputs
 from .targets import CONTROL_NAMES
 from .trim import solve_trim
 
@@ -141,8 +141,8 @@ def _solve(case: Case, task: dict, compiled: bool) -> dict:
     return response_columns(solve_periodic(case))
 
 
-def run_case(plan: CasePlan, task: dict, case_path: str, out_dir: str, compiled: bool) -> dict:
-    """Run one case and write its file atomically; return its record.
+def run_case(plan: CasePlan, task: dict, case_path: str, base: tuple, out_dir: str, compiled: bool) -> dict:
+    """Run one case (``base`` the parsed case and rotor files) and write its file atomically; return its record.
 
     Every error but an interrupt is the case's failure, with its reason.
     """
@@ -150,7 +150,8 @@ def run_case(plan: CasePlan, task: dict, case_path: str, out_dir: str, compiled:
     record = {"key": plan.key, "index": plan.index, "values": plan.values, "converged": False, "reason": "",
               "results": {}, "pid": os.getpid()}
     try:
-        case = parse_case(plan.case_raw, case_path, plan.rotor_raw)
+        case_raw, rotor_raw = case_inputs(*base, plan.values)
+        case = parse_case(case_raw, case_path, rotor_raw)
         with compiling(compiled):
             record["results"] = _solve(case, task, compiled)
         record["converged"] = True
@@ -278,7 +279,7 @@ def _run_todo(sweep: Sweep, out_dir: str | Path, workers: int, compiled: bool, r
     skipped = len(records)
     todo = list({p.key: p for p in sweep.cases if p.key not in records}.values())
     total = len({p.key for p in sweep.cases})
-    args = (sweep.task(), sweep.case_path, str(out_dir), compiled)
+    args = (sweep.task(), sweep.case_path, sweep.base, str(out_dir), compiled)
 
     def done(record: dict) -> None:
         records[record["key"]] = record

@@ -173,9 +173,10 @@ def test_grid_zip_and_random_expansion_is_the_product_and_reproducible(files):
     reseeded = load_sweep(_sweep(files, text.replace("seed = 7", "seed = 8"), "expand8.toml"))
     assert [c.values["blade.lift_slope"] for c in reseeded.cases] != list(slopes)
     # The values reach the files' tables: blade 2's override and the rotor's blade table.
-    first = sweep.cases[0]
-    assert first.case_raw["overrides"] == [{"blade": 2, "pitch_offset_deg": offsets[0]}]
-    assert first.rotor_raw["blade"]["lift_slope"] == slopes[0] and first.case_raw["flight"]["mu"] == 0.0
+    case_raw, rotor_raw = sweep.inputs(sweep.cases[0])
+    assert case_raw["overrides"] == [{"blade": 2, "pitch_offset_deg": offsets[0]}]
+    assert rotor_raw["blade"]["lift_slope"] == slopes[0] and case_raw["flight"]["mu"] == 0.0
+    assert "overrides" not in sweep.base[0]  # the base files' tables are not changed
 
 
 def test_normal_draws_have_the_asked_moments(files):
