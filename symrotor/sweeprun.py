@@ -20,6 +20,7 @@ import multiprocessing
 import os
 import signal
 import time
+import warnings
 from concurrent.futures import FIRST_COMPLETED, BrokenExecutor, ProcessPoolExecutor, wait
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -234,13 +235,35 @@ def _in_pool(todo: list, args: tuple, workers: int, done: Callable[[dict], None]
             interrupts.check()
             for future in ready:
                 done(future.result())
-    except BaseException as exc:
+    except BaseException:
         _stop(executor)
-        if isinstance(exc, BrokenExecutor):
-            raise SymrotorError(f"a worker process died ({exc}); the finished cases are kept: run the same "
-                                "command again to resume") from None
         raise
     executor.shutdown(wait=True)
+
+
+#: How often the pool is started again after a worker died, in one run.
+RESTARTS = 3
+
+
+def _in_pools(todo: list, args: tuple, workers: int, records: dict, done: Callable[[dict], None]) -> None:
+    """:func:`_in_pool`, started again on the cases left when a worker process dies (killed,
+    out of memory): the case it was running runs again, the finished ones do not.
+
+    Raises
+    ------
+    SymrotorError
+        After :data:`RESTARTS` restarts; the finished cases are kept.
+    """
+    for attempt in range(RESTARTS + 1):
+        left = [p for p in todo if p.key not in records]
+        try:
+            return _in_pool(left, args, min(workers, len(left)), done) if left else None
+        except BrokenExecutor as exc:
+            if attempt == RESTARTS:
+                raise SymrotorError(f"worker processes died {RESTARTS + 1} times ({exc}); the finished cases are "
+                                    "kept: run the same command again to resume") from None
+            warnings.warn(f"a worker process died; starting the workers again for the "
+                          f"{len([p for p in todo if p.key not in records])} cases left", stacklevel=1)
 
 
 def run_sweep(sweep: Sweep, out_dir: str | Path, workers: int = 1, compiled: bool = False,
@@ -296,7 +319,7 @@ def _run_todo(sweep: Sweep, out_dir: str | Path, workers: int, compiled: bool, r
         for plan in todo:
             done(run_case(plan, *args))
     else:
-        _in_pool(todo, args, min(workers, len(todo)), done)
+        _in_pools(todo, args, workers, records, done)
 
 
 def table_rows(sweep: Sweep, records: dict) -> tuple[list, list]:

@@ -288,3 +288,20 @@ def test_the_parquet_table_holds_the_csv_rows(files, cli):
     rows = list(csv.DictReader((out / "results.csv").open()))
     assert [t["case"] for t in table] == [r["case"] for r in rows]
     assert table[0]["CT"] == float(rows[0]["CT"]) and table[1]["CT"] is None and table[1]["converged"] is False
+
+
+def test_a_killed_worker_is_replaced_and_its_case_run_again(files):
+    path = _sweep(files, SWEEP.replace("samples = 2", "samples = 5"), "worker.toml")
+    out = files / "worker_killed"
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "SYMROTOR_COMPILE": "0"}
+    proc = subprocess.Popen([sys.executable, "-m", "symrotor", "sweep", str(path), "--out", str(out), "--workers", "2",
+                             "--json"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    _wait_for_cases(proc, out / CASES, 2)
+    worker = json.loads(next((out / CASES).glob("[!.]*.json")).read_text())["pid"]
+    os.kill(worker, signal.SIGKILL)
+    stdout, err = proc.communicate(timeout=120)
+    assert proc.returncode == 0, err
+    assert "symrotor: warning: a worker process died" in err
+    summary = json.loads(stdout)
+    assert (summary["ran"], summary["failed"]) == (10, 0) and len(_stamps(out / CASES)) == 10
+    assert len(_table(out / "results.csv")) == 10
