@@ -165,17 +165,22 @@ def run_case(plan: CasePlan, task: dict, case_path: str, base: tuple, out_dir: s
     return record
 
 
+def _read_record(out_dir: Path, key: str) -> dict | None:
+    """The record of case ``key`` in ``DIR/cases``, or None (none, or unreadable: to be run)."""
+    path = Path(out_dir) / CASES / f"{key}.json"
+    try:
+        record = json.loads(path.read_text(encoding="utf-8")) if path.is_file() else None
+    except (OSError, ValueError):
+        return None
+    return record if isinstance(record, dict) and record.get("key") == key else None
+
+
 def finished_cases(out_dir: str | Path, sweep: Sweep) -> dict[str, dict]:
     """The records of the sweep's cases already in ``DIR/cases`` (unreadable ones left out, to be run)."""
     found = {}
     for plan in sweep.cases:
-        path = Path(out_dir) / CASES / f"{plan.key}.json"
-        if plan.key in found or not path.is_file():
-            continue
-        try:
-            found[plan.key] = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
-            continue
+        if plan.key not in found and (record := _read_record(Path(out_dir), plan.key)) is not None:
+            found[plan.key] = record
     return found
 
 
@@ -254,7 +259,11 @@ def _in_pools(todo: list, args: tuple, workers: int, records: dict, done: Callab
     SymrotorError
         After :data:`RESTARTS` restarts; the finished cases are kept.
     """
+    out_dir = Path(args[3])
     for attempt in range(RESTARTS + 1):
+        for plan in todo:  # cases a worker finished whose result the broken pool did not pass on
+            if plan.key not in records and (record := _read_record(out_dir, plan.key)) is not None:
+                done(record)
         left = [p for p in todo if p.key not in records]
         try:
             return _in_pool(left, args, min(workers, len(left)), done) if left else None
