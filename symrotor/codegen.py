@@ -27,6 +27,7 @@ import tempfile
 import time
 import warnings
 from contextlib import contextmanager
+from functools import lru_cache
 from pathlib import Path
 
 import casadi as ca
@@ -99,8 +100,10 @@ def runs_compiled(enabled: bool) -> bool:
     return bool(enabled) and compiler() is not None
 
 
+@lru_cache(maxsize=1)
 def source_fingerprint() -> str:
-    """Hash of symrotor's own source files, so that a code change invalidates the cache."""
+    """Hash of symrotor's own source files, so that a code change invalidates the cache
+    (read once per process: every cache key needs it)."""
     h = hashlib.sha256()
     for path in sorted(Path(__file__).parent.glob("*.py")):
         h.update(path.read_bytes())

@@ -213,7 +213,8 @@ def save_figure(fig, target: str | Path, **kwargs) -> None:
         fig.savefig(tmp, format=fmt, **kwargs)
 
 
-def _sha256(path: Path) -> str:
+def sha256_file(path: Path) -> str:
+    """SHA-256 of a file's bytes, read in blocks (hex)."""
     h = hashlib.sha256()
     with open(path, "rb") as fh:
         for block in iter(lambda: fh.read(1 << 20), b""):
@@ -293,7 +294,7 @@ def write_file_set(target: str | Path, writers: dict[str, Callable[[Path], None]
         for name, write in writers.items():
             write(tmp / name)
             os.chmod(tmp / name, _mode(target / name))
-            files[name] = {"bytes": (tmp / name).stat().st_size, "sha256": _sha256(tmp / name)}
+            files[name] = {"bytes": (tmp / name).stat().st_size, "sha256": sha256_file(tmp / name)}
         manifest = {"format": MANIFEST_FORMAT, "files": files, **info}
         (tmp / MANIFEST).write_text(json.dumps(manifest, indent=1) + "\n", encoding="utf-8")
         os.chmod(tmp / MANIFEST, _mode(target / MANIFEST))
@@ -322,7 +323,7 @@ def read_manifest(directory: str | Path) -> dict:
         raise InputError(str(directory), MANIFEST, "missing or unreadable: not a complete set of files") from None
     for name, entry in files.items():
         path = directory / name
-        if not path.is_file() or path.stat().st_size != entry["bytes"] or _sha256(path) != entry["sha256"]:
+        if not path.is_file() or path.stat().st_size != entry["bytes"] or sha256_file(path) != entry["sha256"]:
             raise InputError(str(directory), name, "missing or not the file the manifest lists")
     return manifest
 

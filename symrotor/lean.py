@@ -47,7 +47,8 @@ import numpy as np
 
 from . import aero
 from . import kinematics as kin
-from .blade import BladeSymbols, ExpressionModel, build_structure, section_airloads, section_flows
+from .blade import (BladeSymbols, ExpressionModel, build_structure, section_airloads, section_flows,
+                    structural_residual)
 from .codegen import cache_dir, cache_key
 from .discretisation import BladeDiscretisation
 from .io import atomic_path
@@ -399,10 +400,7 @@ class LeanBladeModel(ExpressionModel):
     @cached_property
     def _structural_residual(self) -> ca.SX:
         """``d/dt (dL/dqd) - dL/dq`` of the lean Lagrangian."""
-        sym, lag = self.symbols, self._lagrangian
-        states = ca.vertcat(sym.q, sym.qd, sym.pitch[:2])
-        rates = ca.vertcat(sym.qd, sym.qdd, sym.pitch[1:])
-        return ca.jtimes(ca.gradient(lag, sym.qd), states, rates) - ca.gradient(lag, sym.q)
+        return structural_residual(self.symbols, self._lagrangian)
 
     # -- aerodynamics ------------------------------------------------------------------------
     def _station_inputs(self) -> ca.SX:

@@ -43,7 +43,7 @@ from .conventions import MAX_COORDINATE
 from .errors import ConvergenceError, InputError
 from .gust import gust_components, hub_air_velocity, steady_flight
 from .harmonics import interpolate
-from .hubloads import fixed_frame, paper_components, root_components
+from .hubloads import fixed_frame, paper_components
 from .inflow import momentum_inflow
 from .newmark import Scheme, newmark_step_update, newton_update
 from .radau import RadauIntegrator, RadauOptions, dense_output
@@ -481,9 +481,10 @@ def _paper_step(rm, lin, q, v, a, tau, h, scheme):
 def _momentum_inflow(rm: RotorMarch, q, v, a, tau) -> float:
     """Inflow ratio for the instantaneous thrust (momentum theory, :func:`symrotor.inflow.momentum_inflow`)."""
     case, rotor = rm.case, rm.rotor
-    f, mo = (np.asarray(x) for x in rm.loads(q.T, v.T, a.T, *rm.inputs(tau)))
-    comps = [root_components(*f[:, m], *mo[:, m]) for m in range(rm.nb)]
-    thrust = float(fixed_frame(comps, np.asarray(tau), rotor.root_offset / rotor.radius)["T"]) * rotor.force_scale()
+    f, _ = rm.loads(q.T, v.T, a.T, *rm.inputs(tau))
+    # T is the sum of the blades' vertical root shears (hubloads: T = sum S_z, S_z = f_z): no
+    # transformation to the hub frame is needed for it, on every step of the march.
+    thrust = float(np.sum(np.asarray(f)[2])) * rotor.force_scale()
     return momentum_inflow(rotor.thrust_coefficient(thrust), case.mu, case.shaft_angle, rm.lam)
 
 
@@ -506,7 +507,9 @@ def _equilibrium_accelerations(rm: RotorMarch, q, v, psi, flights: np.ndarray) -
 
 
 def _root_loads(rm: RotorMarch, q, v, a, psi, flights: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Root force and moment of every blade along the march, N and N m (one mapped call per blade)."""
+    """Root force and moment of every blade along the march, N and N m, (n_t, n_blades, 3) each:
+    the load of the blade on the hub in its rotating frame (x radial, y lead, z up), the
+    moment about the clamp (one mapped call per blade)."""
     nt = len(psi)
     loads = rm.fast("root_loads").map(nt)
     rotor = rm.rotor

@@ -235,8 +235,6 @@ class RadauRecord:
         Nondimensional time of each step point (n_steps + 1).
     q, v : numpy.ndarray
         (n_steps + 1, n_blades, n) coordinates and rates per tau.
-    stage_q, stage_v : numpy.ndarray
-        (n_steps, n_blades, n, 3) stage values of each step (the last is the step's end).
     residual : numpy.ndarray
         (n_steps, n_blades) stage residual after the corrections.
     corrections : numpy.ndarray
@@ -250,8 +248,6 @@ class RadauRecord:
     tau: np.ndarray
     q: np.ndarray
     v: np.ndarray
-    stage_q: np.ndarray
-    stage_v: np.ndarray
     residual: np.ndarray
     corrections: np.ndarray
     stopped: str | None = None
@@ -321,13 +317,13 @@ class RadauIntegrator:
             On a step that fails, or on Ctrl-C or SIGTERM (between two generated blocks of
             steps), with the steps finished before and why it stopped.
         """
-        opt, nb, n = self.options, self.nb, self.n
+        opt, nb = self.options, self.nb
         h = math.radians(opt.step_deg) if h is None else h
         per = opt.steps_per_call
         x = np.stack([np.concatenate([q0[m], v0[m], np.tile(a0[m], 4), [tau0, h, phases[m]], controls, air,
                                       params[:, m]]) for m in range(nb)], axis=1)
         before, total = count or (0, n_steps)
-        out = {"q": [q0[None]], "v": [v0[None]], "stage_q": [], "stage_v": [], "residual": [], "corrections": []}
+        out = {"q": [q0[None]], "v": [v0[None]], "residual": [], "corrections": []}
         stopped, done, interrupted = None, 0, False
         last = [m * (per // opt.jacobian_every) + per // opt.jacobian_every - 1 for m in range(nb)]
         while done < n_steps and stopped is None:
@@ -347,7 +343,7 @@ class RadauIntegrator:
                 stopped = (f"interrupted at t = {(tau0 + finished * h) * time_scale:.4f} s "
                            f"(after step {before + finished} of {total})")
                 interrupted = True
-        empty = {"stage_q": (0, nb, n, 3), "stage_v": (0, nb, n, 3), "residual": (0, nb), "corrections": (0, nb)}
+        empty = {"residual": (0, nb), "corrections": (0, nb)}
         arrays = {k: np.concatenate(v) if v else np.zeros(empty[k]) for k, v in out.items()}
         nstep = len(arrays["residual"])
         return RadauRecord(tau=tau0 + h * np.arange(nstep + 1), stopped=stopped, interrupted=interrupted, **arrays)
@@ -371,8 +367,7 @@ class RadauIntegrator:
         bounded = finite & np.all(np.abs(stq) <= MAX_COORDINATE, axis=(2, 3))
         bad = ~bounded | (r > opt.tol)
         good = int(np.argmax(bad.any(axis=1))) if bad.any() else take
-        for key, value in zip(("residual", "corrections", "stage_q", "stage_v", "q", "v"),
-                              (r, used, stq, stv, stq[:, :, :, 2], stv[:, :, :, 2])):
+        for key, value in zip(("residual", "corrections", "q", "v"), (r, used, stq[:, :, :, 2], stv[:, :, :, 2])):
             out[key].append(value[:good])
         if good == take:
             return None
@@ -435,8 +430,6 @@ def join_records(records: list[RadauRecord]) -> RadauRecord:
     return RadauRecord(tau=np.concatenate([first.tau[:1]] + [r.tau[1:] for r in records]),
                        q=np.concatenate([first.q[:1]] + [r.q[1:] for r in records]),
                        v=np.concatenate([first.v[:1]] + [r.v[1:] for r in records]),
-                       stage_q=np.concatenate([r.stage_q for r in records]),
-                       stage_v=np.concatenate([r.stage_v for r in records]),
                        residual=np.concatenate([r.residual for r in records]),
                        corrections=np.concatenate([r.corrections for r in records]),
                        stopped=records[-1].stopped, interrupted=records[-1].interrupted)

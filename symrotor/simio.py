@@ -61,9 +61,9 @@ def write_march(directory: str | Path, res, case, model) -> dict:
     for key, unit in HUB_CHANNELS:
         arrays[f"{key}_{unit}"] = res.hub[key]
     nb = res.q.shape[1]
-    hub = np.column_stack([res.t, res.psi] + [res.hub[k] for k in ("T", "H", "Y", "Mx", "My", "Q")])
+    hub = np.column_stack([res.t, res.psi] + [res.hub[k] for k, _ in HUB_CHANNELS])
     tip = np.column_stack([res.t] + [tips["w_tip_over_R"][:, m] for m in range(nb)])
-    texts = {"hub_csv": csv_text(["t_s", "psi_rad", "T_N", "H_N", "Y_N", "Mx_Nm", "My_Nm", "Q_Nm"], hub),
+    texts = {"hub_csv": csv_text(["t_s", "psi_rad"] + [f"{k}_{u}" for k, u in HUB_CHANNELS], hub),
              "tip_csv": csv_text(["t_s"] + [f"w_tip_over_R_blade{m + 1}" for m in range(nb)], tip)}
 
     def npz(path: Path) -> None:
@@ -77,20 +77,6 @@ def write_march(directory: str | Path, res, case, model) -> dict:
     info = {"case": str(Path(case.source).resolve()), "steps": len(res.t) - 1, "completed": res.stopped is None, "stopped": res.stopped}
     paths = write_file_set(directory, writers, info)
     return {kind: paths[name] for kind, name in MARCH_FILES.items()}
-
-
-def read_march_set(directory: str | Path) -> tuple[dict, dict]:
-    """The arrays of a march directory and its manifest, after checking the set against it.
-
-    Raises
-    ------
-    InputError
-        If the set is incomplete or a file differs from the manifest.
-    """
-    manifest = read_manifest(directory)
-    with np.load(Path(directory) / MARCH_FILES["npz"]) as data:
-        arrays = {k: data[k] for k in data.files}
-    return arrays, manifest
 
 
 def csv_text(header: list[str], data: np.ndarray) -> str:
@@ -133,14 +119,14 @@ class MarchRecord:
     hub: dict
 
 
-def read_march(directory: str | Path) -> MarchRecord:
-    """Read the time, azimuth and hub loads of a march written by :func:`write_march`.
+def read_march_set(directory: str | Path) -> tuple[dict, dict]:
+    """The arrays of a march directory and its manifest, after checking the set against it.
 
     Raises
     ------
     InputError
-        Naming the directory or file when it is not a march directory: missing, no
-        archive, an unreadable archive or one without the channels.
+        Naming the directory or file when it is not a march directory: missing, no archive,
+        a set incomplete or differing from its manifest, an unreadable archive.
     """
     d = Path(directory)
     if not d.is_dir():
@@ -153,9 +139,22 @@ def read_march(directory: str | Path) -> MarchRecord:
         raise InputError(str(d), MANIFEST, f"does not list {MARCH_FILE}: not a march's set of files")
     try:
         with np.load(path, allow_pickle=False) as data:
-            arrays = {k: data[k] for k in data.files}
+            return {k: data[k] for k in data.files}, manifest
     except (OSError, ValueError, zipfile.BadZipFile) as exc:
         raise InputError(str(path), "", f"not a readable march archive ({exc})") from None
+
+
+def read_march(directory: str | Path) -> MarchRecord:
+    """Read the time, azimuth and hub loads of a march written by :func:`write_march`.
+
+    Raises
+    ------
+    InputError
+        Naming the directory or file when it is not a march directory: missing, no
+        archive, an unreadable archive or one without the channels.
+    """
+    arrays, _ = read_march_set(directory)
+    d, path = Path(directory), Path(directory) / MARCH_FILE
     needed = ["t", "psi", "meta"] + [f"{k}_{u}" for k, u in HUB_CHANNELS]
     missing = [k for k in needed if k not in arrays]
     if missing:

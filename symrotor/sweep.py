@@ -40,6 +40,7 @@ from scipy import stats
 
 from .cases import CONTROL_FIELDS, FLIGHT_FIELDS, GUST_FIELDS, INFLOW_FIELDS, TRIM_FIELDS, load_case, solver_fields
 from .errors import InputError
+from .io import sha256_file
 from .rotordata import (AIR_FIELDS, BLADE_FIELDS, FREQUENCY_FIELDS, MODEL_FIELDS, PITCH_OFFSET_FIELD, ROTOR_FIELDS,
                         SCALE_FIELD)
 from .validation import Field, check_table, check_value, describe, load_toml
@@ -311,7 +312,7 @@ def input_key(case_raw: dict, rotor_raw: dict, extra: dict) -> str:
 def _file_digest(path: str | None) -> str | None:
     """SHA-256 of a file's bytes (None for no file or one that cannot be read)."""
     try:
-        return hashlib.sha256(Path(path).read_bytes()).hexdigest() if path else None
+        return sha256_file(Path(path)) if path else None
     except OSError:
         return None
 

@@ -327,8 +327,11 @@ class TrimProblem:
         return colloc, loads
 
     def _rotor_totals(self, model, qs: list, loads: list) -> dict:
-        """Mean hub loads (nondimensional: forces over m_ref Omega^2 R^2, moments over
-        m_ref Omega^2 R^3) and first-harmonic tip flapping averaged over the blades (rad)."""
+        """Mean hub loads (hub frame: x aft, y advancing side, z up the shaft, moments about the
+        hub centre; nondimensional: forces over m_ref Omega^2 R^2, moments over m_ref Omega^2
+        R^3) and the first harmonics of the tip deflection w_tip/R averaged over the blades
+        (``w_tip/R ~ beta1c cos psi + beta1s sin psi``, up positive: a tip slope, not a hinge
+        angle; rad)."""
         rotor, u = self.case.rotor, self.unknowns
         psi_row = collocation_points(self.h).reshape(1, -1)
         shares = [(self.weights[b], root_components(f[0, :], f[1, :], f[2, :], m[0, :], m[1, :], m[2, :]), psi_row)
@@ -456,7 +459,10 @@ class TrimProblem:
         return {b: self.unknowns.blade_samples(x, i) for i, b in enumerate(self.blades)}
 
     def targets(self, x: np.ndarray, mu: float) -> dict:
-        """The target quantities a solution ``x`` achieves (SI; tip flapping in deg)."""
+        """The target quantities a solution ``x`` achieves: thrust (up the shaft) and the mean
+        hub loads ``H, Y`` (N, hub frame: x aft, y advancing side), ``Mx, My`` (roll, pitch) and
+        ``Q`` (N m, about the hub centre), and the tip deflection's first harmonics as angles
+        ``w_tip/R`` (deg, :meth:`_rotor_totals`)."""
         thrust, ct, force, mx, my, torque, b1c, b1s = (np.asarray(v).ravel() for v in self.outputs(x, mu))
         return {"thrust_N": float(thrust[0]), "CT": float(ct[0]), "H_N": float(force[0]), "Y_N": float(force[1]),
                 "Mx_Nm": float(mx[0]), "My_Nm": float(my[0]), "Q_Nm": float(torque[0]),

@@ -155,7 +155,7 @@ def test_table4_trim_controls():
             theta0, theta1c, theta1s = (math.degrees(v) for v in (res.controls.theta0, res.controls.theta1c,
                                                                    res.controls.theta1s))
             paper = TABLE4[(rotor, mu)]
-            assert theta0 == pytest.approx(paper[0], abs=1e-9)
+            assert theta0 == pytest.approx(paper[0], abs=1e-9)  # an input check: the trim holds Table 4's collective
             assert theta1c == pytest.approx(paper[1], abs=0.08), (rotor, mu)
             long.append(theta1s)
         # The paper's longitudinal cyclic is nose down and grows with mu.
@@ -209,7 +209,8 @@ def test_tables5_6_cabin_levels(truss):
         # Identical blades: no 1/rev ("would be null due to the blade balancing effect").
         assert np.all(acc[(mu, "", 1)] < 1e-10 * acc[(mu, "asym_", 1)])
         # The 4/rev is "not appreciably altered by the asymmetry": it is the blades' average,
-        # one blade of four changing by 2.5 % moves it by about 0.6 %, below 2.5 %.
+        # one blade of four changing by 2.5 % moves it by about 0.6 % (a quarter of 2.5 %, measured
+        # 0.47-0.62 %); the bound asserted is the asymmetry itself, 2.5 %.
         assert acc[(mu, "asym_", 4)] == pytest.approx(acc[(mu, "", 4)], rel=0.025)
     # Table 5 (mu = 0.05): the asymmetry's 1/rev exceeds the 4/rev at both points (0.0148,
     # 0.0152 against 0.0009 g), and Table 6: the 4/rev grows with mu (0.0009 to 0.0321 g).

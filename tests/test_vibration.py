@@ -144,5 +144,7 @@ def test_transient_route_agrees_with_the_time_domain_modal_model():
     assert scale > 1e-3
     # The Fourier route sees the record as band-limited at its sampling; the pulse's kinks
     # (in its second derivative) put a little content above that, which the fine time route
-    # resolves: they differ by 2e-5 of the peak here (8e-5 with a 4 times finer step).
+    # resolves: they differ by 2e-5 of the peak here. (With a 4 times finer record the
+    # difference grew to 8e-5: what dominates is that band-limiting, not the time route's
+    # O((f dt)^2) interpolation error, which the docstring bounds from above.)
     assert np.max(np.abs(acc[:, 0, :] - td)) < 1e-4 * scale

@@ -193,7 +193,8 @@ def test_periodic_route_equals_a_march_on_the_periodic_orbit(periodic, small_cas
     # through eq. (4), and a Radau march started on that orbit, its hub-load record
     # transformed by FFT. Lines k = 2n of the two-revolution record are the harmonics n.
     # They agree to 1e-5 in the weighted r.m.s. (dominated by 1/rev) and 0.1 % at 2 and 4/rev,
-    # the march's error at Radau's 24 deg steps.
+    # the march's error at Radau's 24 deg steps; asserted with headroom for that error on
+    # other machines' round-off: 1e-4 and 0.2 %.
     run = tmp_path / "run"
     with contextlib.redirect_stdout(io.StringIO()):
         code = main(["simulate", str(small_case), "--start", "trim", "--revs", "2", "--out", str(run), "--json"])

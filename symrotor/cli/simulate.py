@@ -159,11 +159,11 @@ def run(args, progress: Progress) -> SimulateOutput:
     case = load_case(args.case)
     dpsi, step = args.dpsi_deg, args.step_deg
     revs = _revolutions(args, case.rotor.omega)
-    if round(revs * 360.0 / dpsi) < 1:  # else a march of no step, written as if it had run
+    samples = round(revs * 360.0 / dpsi)
+    if samples < 1:  # else a march of no step, written as if it had run
         raise InputError("argument", "--duration" if args.duration is not None else "--revs",
                          f"must be at least one output step of {dpsi:g} deg ({dpsi / 360:g} revolutions, "
                          f"{2 * math.pi * dpsi / 360 / case.rotor.omega:.3g} s); got {revs:g} revolutions")
-    samples = round(revs * 360.0 / dpsi)
     if samples > MAX_SAMPLES:  # the histories are held in memory: ~1 kB per sample for four blades
         raise InputError("argument", "--dpsi-deg", f"{samples:.3g} output samples ({revs:g} revolutions every "
                                                    f"{dpsi:g} deg): at most {MAX_SAMPLES:.0e}; march less or "

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..cabin_vibration import (DEFAULT_DAMPING, DEFAULT_POINTS, Airframe, CaseVibration, MarchVibration, airframe,
                                case_vibration, march_vibration, periodicity_note, write_march_vibration)
-from ..cases import load_case
+from ..cases import MAX_HARMONICS, harmonics_field, load_case
 from ..conventions import G0
 from ..errors import InputError
 from ..io import Output, check_output
@@ -41,7 +41,8 @@ def add_arguments(p) -> None:
                    help=f"modal damping ratio of the elastic modes, in [0, 1) (default the fuselage file's "
                         f"[modal] damping, else {DEFAULT_DAMPING:g}; 0 is the paper's undamped eq. 3)")
     p.add_argument("--trim", action="store_true", help="trim to the case's [trim] targets first")
-    p.add_argument("--harmonics", type=int, default=None, help="harmonics of the periodic solution")
+    p.add_argument("--harmonics", type=option(harmonics_field(1)), default=None,
+                   help=f"harmonics of the periodic solution, 2N + 1 .. {MAX_HARMONICS} (default the case's)")
     p.add_argument("--skip-revs", type=option(Field(int, "", 0, 100000)), default=0, help="with --march: whole revolutions left out at the start")
     p.add_argument("--out", default=None,
                    help="with --march: directory for the CSV and PNG (default DIR_vibration beside the march's "
@@ -149,11 +150,6 @@ def _points(text: str) -> tuple:
     return tuple(p.strip() for p in text.split(",") if p.strip())
 
 
-def _damping(args) -> float | None:
-    """``--damping`` checked to lie in [0, 1), or None when not given."""
-    return None if args.damping is None else argument("--damping", args.damping, DAMPING_FIELD)
-
-
 def _run_march(args) -> MarchVibrationOutput:
     """``--march DIR``: read the march, transform it, write its records and spectra."""
     if args.case is not None or args.trim or args.harmonics is not None:
@@ -164,8 +160,9 @@ def _run_march(args) -> MarchVibrationOutput:
     if out == march_dir or march_dir in out.parents:
         raise InputError("argument", "--out", f"must lie outside the march directory {args.march}, which holds "
                                               "the march's own set of files")
-    check_output(out, OUTPUTS["out"], "--out")
-    result = march_vibration(args.march, args.fuselage, _points(args.points), _damping(args), skip)
+    if args.out is None:  # a given --out was checked by the harness before the work started
+        check_output(out, OUTPUTS["out"], "--out")
+    result = march_vibration(args.march, args.fuselage, _points(args.points), args.damping, skip)
     files = write_march_vibration(result, out, args.plot)
     return MarchVibrationOutput.of(result, skip, files)
 
@@ -180,9 +177,8 @@ def run(args, progress: Progress) -> VibrationOutput | MarchVibrationOutput:
             raise InputError("argument", name, "goes with --march DIR (a march's records), not with a case file")
     case = load_case(args.case)
     if args.harmonics is not None:
-        case = replace(case, harmonics=argument("--harmonics", args.harmonics,
-                                                Field(int, "", 2 * case.rotor.n_blades + 1, 40)))
-    frame = airframe(args.fuselage, case, _points(args.points), _damping(args))
+        case = replace(case, harmonics=argument("--harmonics", args.harmonics, harmonics_field(case.rotor.n_blades)))
+    frame = airframe(args.fuselage, case, _points(args.points), args.damping)
     return VibrationOutput.of(args.case, case_vibration(case, frame, args.trim, args.compiled, progress))
 
 
