@@ -347,6 +347,9 @@ class ExpressionModel(BladeFunctions):
         return {**self._outputs_jacobians(), "dR_dpitch": ca.jacobian(r, sym.pitch),
                 "dR_dflight": ca.jacobian(r, sym.flight)}
 
+    def _outputs_parameter_sensitivity(self) -> dict:
+        return {"R": self._residual, "dR_dp": ca.jacobian(self._residual, self.symbols.p)}
+
     def _outputs_mass(self) -> dict:
         return {"M": ca.jacobian(self._structural_residual, self.symbols.qdd)}
 

@@ -75,6 +75,9 @@ BLADE_FUNCTIONS: dict[str, FunctionSpec] = {
     "sensitivities": FunctionSpec("blade_residual_sens", FULL_INPUTS,
                                   ("R", "dR_dq", "dR_dqd", "dR_dqdd", "dR_dpitch", "dR_dflight"),
                                   "the Jacobians a trim needs: also with respect to the pitch and the air velocity"),
+    "parameter_sensitivity": FunctionSpec("blade_residual_param", FULL_INPUTS, ("R", "dR_dp"),
+                                          "the residual and its Jacobian with respect to the blade parameters p: "
+                                          "what a design optimisation or an influence coefficient needs"),
     "mass": FunctionSpec("blade_mass", ("q", "pitch", "p"), ("M",),
                          "dR/dqdd of the structure in vacuum"),
     "energy": FunctionSpec("blade_energy", ("q", "qd", "pitch", "p"), ("h",),
@@ -120,6 +123,7 @@ class BladeFunctions:
     jacobians = _Registered()
     residual_mass = _Registered()
     sensitivities = _Registered()
+    parameter_sensitivity = _Registered()
     mass = _Registered()
     energy = _Registered()
     section_flow = _Registered()

@@ -241,13 +241,18 @@ class TrimProblem:
         IPOPT iteration cap.
     time_limit : float
         Wall time the solves may take in all, s (from :meth:`start_clock`).
+    design : symrotor.design.DesignSpace, optional
+        Makes the blade parameter vectors affine functions of a design vector ``d`` (an
+        input of every Function of the problem, with exact derivatives): the trim solves at
+        ``design.initial`` (or the ``d`` given to :meth:`solve`); a design optimisation adds
+        ``d`` to the unknowns (:mod:`symrotor.optimize`). Default: the case's blades, no ``d``.
     """
 
     def __init__(self, case: Case, spec: TrimSpec, harmonics: int | None = None,
                  compiled: bool | None = None, announce=None, max_iter: int = 200,
-                 time_limit: float = TIME_LIMIT) -> None:
+                 time_limit: float = TIME_LIMIT, design=None) -> None:
         spec.check(case.source)
-        self.case, self.spec = case, spec
+        self.case, self.spec, self.design = case, spec, design
         self.max_iter, self.time_limit = max_iter, time_limit
         self.h = case.harmonics if harmonics is None else harmonics
         self.compiled = compile_default() if compiled is None else compiled
@@ -260,33 +265,56 @@ class TrimProblem:
     def _build(self) -> None:
         rotor = self.case.rotor
         model = build_blade_model(rotor.discretisation)
-        first = rotor.distinct_blades()
+        first = rotor.distinct_blades() if self.design is None else self.design.distinct_blades()
+        self._first = first
         self.blades = sorted(set(first))
         self.weights = {b: first.count(b) for b in self.blades}
         self.unknowns = TrimUnknowns(model.disc.n_dof, 2 * self.h + 1, len(self.blades))
-        mu, x = ca.MX.sym("mu"), ca.MX.sym("x", self.unknowns.size)
+        n_d = 0 if self.design is None else self.design.size
+        mu, x, d = ca.MX.sym("mu"), ca.MX.sym("x", self.unknowns.size), ca.MX.sym("d", n_d)
+        self.symbols = {"x": x, "mu": mu, "d": d}
+        params = [self._blade_parameters(b, d) for b in self.blades]
         qs = [self.unknowns.blade_matrix(x, i) for i in range(len(self.blades))]
         ctrl, lam = x[self.unknowns.controls], x[self.unknowns.inflow]
-        colloc, loads = self._collocation(model, x, qs, mu, ctrl, lam)
-        totals = self._rotor_totals(model, qs, loads)
-        xs, mus = ca.MX.sym("xs", x.shape[0]), ca.MX.sym("mus")
-        small = ca.Function("trim_targets", [x, mu], [ca.vertcat(*self._equations(totals, mu, ctrl, lam))])
-        g = ca.vertcat(colloc(xs, mus), small(xs, mus))
-        obj = ca.Function("trim_objective", [x, mu], [self._objective(totals, ctrl)])(xs, mus)
-        self.outputs = self._output_function(totals, x, mu)
+        self.colloc, self.loads = self._collocation(model, x, d, qs, params, mu, ctrl, lam)
+        self.totals = self._rotor_totals(model, qs, self.loads)
+        self.small = ca.Function("trim_targets", [x, mu, d],
+                                 [ca.vertcat(*self._equations(self.totals, mu, ctrl, lam))], ["x", "mu", "d"], ["g"])
+        self.objective = ca.Function("trim_objective", [x, mu, d], [self._objective(self.totals, ctrl)],
+                                     ["x", "mu", "d"], ["f"])
+        self.outputs = self._output_function(self.totals, x, mu, d)
+        # Fresh symbols: called on its own input symbols, colloc_R would hand back its body,
+        # whose blade Functions have no derivatives, instead of a call with its custom Jacobian.
+        xs, ps = ca.MX.sym("xs", x.shape[0]), ca.MX.sym("ps", 1 + n_d)
+        g = ca.vertcat(self.colloc(xs, ps[0], ps[1:]), self.small(xs, ps[0], ps[1:]))
+        obj = self.objective(xs, ps[0], ps[1:])
         self.n_g, self.n_x = g.shape[0], x.shape[0]
-        self.watch = IterationWatch(self.n_x, self.n_g, 1)
-        self._opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": IPOPT_TOL, "show_eval_warnings": False,
-                      "ipopt.constr_viol_tol": IPOPT_TOL, "ipopt.max_iter": self.max_iter,
-                      "ipopt.hessian_approximation": "limited-memory", "ipopt.sb": "yes",
-                      "iteration_callback": self.watch,
-                      # The constraint Jacobian is dense in the unknowns, so CasADi's AD takes
-                      # one forward direction per unknown; in its default batches of 64 the
-                      # collocation Jacobian (custom, evaluated whole) was built once per batch:
-                      # one batch makes the NLP Jacobian seven times cheaper (41 -> 6 ms).
-                      "oracle_options": {"max_num_dir": max(64, x.shape[0])}}
-        self.solver = ca.nlpsol("trim", "ipopt", {"x": xs, "p": mus, "f": obj * OBJECTIVE_FACTOR, "g": g}, self._opts)
+        self.watch = IterationWatch(self.n_x, self.n_g, 1 + n_d)
+        self.solver = ca.nlpsol("trim", "ipopt", {"x": xs, "p": ps, "f": obj * OBJECTIVE_FACTOR, "g": g},
+                                self.nlp_options(self.watch))
         self.lbx, self.ubx = self._bounds()
+
+    def blade_map(self) -> list[int]:
+        """For each blade (0-based), the distinct blade whose solution it shares."""
+        return list(self._first)
+
+    def nlp_options(self, watch: "IterationWatch") -> dict:
+        """IPOPT's options for an NLP of this problem's size, stopped by ``watch``."""
+        return {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": IPOPT_TOL, "show_eval_warnings": False,
+                "ipopt.constr_viol_tol": IPOPT_TOL, "ipopt.max_iter": self.max_iter,
+                "ipopt.hessian_approximation": "limited-memory", "ipopt.sb": "yes",
+                "iteration_callback": watch,
+                # The constraint Jacobian is dense in the unknowns, so CasADi's AD takes
+                # one forward direction per unknown; in its default batches of 64 the
+                # collocation Jacobian (custom, evaluated whole) was built once per batch:
+                # one batch makes the NLP Jacobian seven times cheaper (41 -> 6 ms).
+                "oracle_options": {"max_num_dir": max(64, watch.sizes["x"])}}
+
+    def _blade_parameters(self, b: int, d: ca.MX):
+        """Parameter vector of distinct blade ``b``: the case's, or the design's at ``d``."""
+        if self.design is None:
+            return ca.DM(self.case.rotor.parameters(b).vector())
+        return self.design.parameters(b, d)
 
     def _bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper bounds of ``x``: the controls and the inflow (:data:`CONTROL_BOUNDS`)."""
@@ -296,35 +324,45 @@ class TrimProblem:
         low[self.unknowns.inflow], high[self.unknowns.inflow] = INFLOW_BOUNDS
         return low, high
 
-    def _collocation(self, model, x, qs: list, mu, ctrl, lam) -> tuple[ca.Function, list]:
-        """The blade residuals at every collocation azimuth as a Function of ``(x, mu)`` with its
-        exact Jacobian, and each distinct blade's root loads ``(f, m)`` (nondimensional, (3, K))."""
+    def _collocation(self, model, x, d, qs: list, params: list, mu, ctrl, lam) -> tuple[ca.Function, list]:
+        """The blade residuals at every collocation azimuth as a Function of ``(x, mu, d)`` with
+        its exact Jacobian, and each distinct blade's root loads ``(f, m)`` (nondimensional, (3, K))."""
         u, h = self.unknowns, self.h
         psi_row = collocation_points(h).reshape(1, -1)
-        d = differentiation_matrix(h)
+        dmat = differentiation_matrix(h)
         pitch = ca.vertcat(*swashplate_pitch(ctrl[0], ctrl[1], ctrl[2], psi_row))
         flight = ca.repmat(ca.vertcat(*steady_flight(mu, lam)), 1, u.n_samples)
-        fast = model.fast(PERIODIC_FUNCTIONS, self.compiled, self.announce)
+        names = PERIODIC_FUNCTIONS + (("parameter_sensitivity",) if d.shape[0] else ())
+        fast = model.fast(names, self.compiled, self.announce)
         loads_map, sens_map = fast["root_loads"].map(u.n_samples), fast["sensitivities"].map(u.n_samples)
         assemble = _collocation_sensitivities(u.n_dof, h)
         residuals, jac_rows, loads = [], [], []
-        for i, (b, q) in enumerate(zip(self.blades, qs)):
-            args = (q, ca.mtimes(q, d.T), ca.mtimes(q, (d @ d).T), pitch, psi_row, flight,
-                    self.case.rotor.parameters(b).vector())
+        for i, (b, q, p) in enumerate(zip(self.blades, qs, params)):
+            args = (q, ca.mtimes(q, dmat.T), ca.mtimes(q, (dmat @ dmat).T), pitch, psi_row, flight, p)
             r, a, bq, c, dp, df = sens_map(*args)
             residuals.append(ca.vec(r))
             dq, dctrl, dlam, dmu = assemble(a, bq, c, dp, df)
             row = [ca.MX(u.per_blade, u.per_blade) if jj != i else dq for jj in range(u.n_blades)]
-            jac_rows.append((ca.horzcat(*row, dctrl, dlam), dmu))
+            jac_rows.append((ca.horzcat(*row, dctrl, dlam), dmu, self._design_jacobian(fast, args, p, d)))
             loads.append(loads_map(*args))
         res_all = ca.vertcat(*residuals)
         out_r = ca.MX.sym("out_R", res_all.shape[0])
-        jac_fun = ca.Function("jac_colloc_R", [x, mu, out_r],
-                              [ca.vertcat(*[jr for jr, _ in jac_rows]), ca.vertcat(*[jm for _, jm in jac_rows])],
-                              ["x", "mu", "out_R"], ["jac_R_x", "jac_R_mu"])
-        colloc = ca.Function("colloc_R", [x, mu], [res_all], ["x", "mu"], ["R"],
+        jac_fun = ca.Function("jac_colloc_R", [x, mu, d, out_r],
+                              [ca.vertcat(*[jr[k] for jr in jac_rows]) for k in range(3)],
+                              ["x", "mu", "d", "out_R"], ["jac_R_x", "jac_R_mu", "jac_R_d"])
+        colloc = ca.Function("colloc_R", [x, mu, d], [res_all], ["x", "mu", "d"], ["R"],
                              {"custom_jacobian": jac_fun, "jac_penalty": 0})
         return colloc, loads
+
+    def _design_jacobian(self, fast: dict, args: tuple, p, d):
+        """``dR/dd`` of one blade's collocation residual (K n, n_d): per sample ``dR/dp dp/dd``."""
+        u = self.unknowns
+        if not d.shape[0]:
+            return ca.MX(u.per_blade, 0)
+        _, dr_dp = fast["parameter_sensitivity"].map(u.n_samples)(*args)  # (n, n_p K)
+        dp_dd = ca.jacobian(p, d)  # constant: the design is affine in d
+        n_p = p.shape[0]
+        return ca.vertcat(*[ca.mtimes(dr_dp[:, k * n_p:(k + 1) * n_p], dp_dd) for k in range(u.n_samples)])
 
     def _rotor_totals(self, model, qs: list, loads: list) -> dict:
         """Mean hub loads (hub frame: x aft, y advancing side, z up the shaft, moments about the
@@ -400,23 +438,30 @@ class TrimProblem:
             return totals["Q"] * rotor.moment_scale() / (rotor.thrust_reference() * rotor.radius) * TORQUE_OBJECTIVE_FACTOR
         return ca.sumsqr(ctrl)
 
-    def _output_function(self, totals: dict, x, mu) -> ca.Function:
-        """``trim_outputs(x, mu) -> (T, C_T, [H, Y, T], Mx, My, Q, beta1c, beta1s)`` in SI (rad)."""
+    def _output_function(self, totals: dict, x, mu, d) -> ca.Function:
+        """``trim_outputs(x, mu, d) -> (T, C_T, [H, Y, T], Mx, My, Q, beta1c, beta1s)`` in SI (rad)."""
         rotor = self.case.rotor
         fs, ms = rotor.force_scale(), rotor.moment_scale()
         thrust = totals["T"] * fs
         force = ca.vertcat(totals["H"], totals["Y"], totals["T"]) * fs
-        return ca.Function("trim_outputs", [x, mu], [thrust, rotor.thrust_coefficient(thrust), force,
-                                                      totals["Mx"] * ms, totals["My"] * ms, totals["Q"] * ms,
-                                                      totals["beta1c"], totals["beta1s"]])
+        return ca.Function("trim_outputs", [x, mu, d], [thrust, rotor.thrust_coefficient(thrust), force,
+                                                         totals["Mx"] * ms, totals["My"] * ms, totals["Q"] * ms,
+                                                         totals["beta1c"], totals["beta1s"]])
+
+    def design_vector(self, d: np.ndarray | None = None) -> np.ndarray:
+        """The design vector ``d`` to solve at: given, the design's initial one, or empty."""
+        if d is not None:
+            return np.asarray(d, dtype=float).ravel()
+        return np.zeros(0) if self.design is None else np.asarray(self.design.initial, dtype=float)
 
     # -- solving -------------------------------------------------------------------
     def start_clock(self) -> None:
         """Start the time limit of the solves that follow."""
         self.watch.deadline = time.perf_counter() + self.time_limit
 
-    def solve(self, mu: float, x0: np.ndarray | None = None) -> tuple[np.ndarray, dict]:
-        """Solve at advance ratio ``mu`` from ``x0`` (zero controls and deflection by default).
+    def solve(self, mu: float, x0: np.ndarray | None = None, d: np.ndarray | None = None) -> tuple[np.ndarray, dict]:
+        """Solve at advance ratio ``mu`` from ``x0`` (zero controls and deflection by default),
+        for the design ``d`` (:meth:`design_vector`).
 
         Raises
         ------
@@ -431,7 +476,8 @@ class TrimProblem:
         # Deferred: a signal inside IPOPT is only recorded (raised inside CasADi's own check it
         # would be swallowed, with a warning); the callback stops IPOPT and it is raised here.
         with interrupts.deferred():
-            sol = self.solver(x0=x0, p=mu, lbg=0, ubg=0, lbx=self.lbx, ubx=self.ubx)
+            sol = self.solver(x0=x0, p=np.concatenate([[mu], self.design_vector(d)]), lbg=0, ubg=0,
+                              lbx=self.lbx, ubx=self.ubx)
         interrupts.check()
         stats = self.solver.stats()
         x = np.asarray(sol["x"]).ravel()
@@ -458,12 +504,13 @@ class TrimProblem:
         """Each distinct blade's coordinates ``(K, n)`` in a solution ``x``, by blade index."""
         return {b: self.unknowns.blade_samples(x, i) for i, b in enumerate(self.blades)}
 
-    def targets(self, x: np.ndarray, mu: float) -> dict:
+    def targets(self, x: np.ndarray, mu: float, d: np.ndarray | None = None) -> dict:
         """The target quantities a solution ``x`` achieves: thrust (up the shaft) and the mean
         hub loads ``H, Y`` (N, hub frame: x aft, y advancing side), ``Mx, My`` (roll, pitch) and
         ``Q`` (N m, about the hub centre), and the tip deflection's first harmonics as angles
         ``w_tip/R`` (deg, :meth:`_rotor_totals`)."""
-        thrust, ct, force, mx, my, torque, b1c, b1s = (np.asarray(v).ravel() for v in self.outputs(x, mu))
+        thrust, ct, force, mx, my, torque, b1c, b1s = (np.asarray(v).ravel()
+                                                        for v in self.outputs(x, mu, self.design_vector(d)))
         return {"thrust_N": float(thrust[0]), "CT": float(ct[0]), "H_N": float(force[0]), "Y_N": float(force[1]),
                 "Mx_Nm": float(mx[0]), "My_Nm": float(my[0]), "Q_Nm": float(torque[0]),
                 "beta1c_tip_deg": math.degrees(b1c[0]), "beta1s_tip_deg": math.degrees(b1s[0])}

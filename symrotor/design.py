@@ -1,0 +1,312 @@
+"""Design variables of the blades: which properties a design study may change, and by how much.
+
+A case file's ``[design]`` table (``docs/optimisation.md``) lists the variables: a blade
+field by its name in the rotor file, the blades it applies to (one variable for the whole
+rotor, or one per blade) and its bounds, in the field's own units (SI; degrees only in
+fields named ``*_deg``):
+
+```toml
+[[design.variables]]
+field = "mass_per_length"     # kg/m
+blades = "all"                # one rotor-wide variable; or a list of blade numbers, one each
+lower = 5.605
+upper = 6.195
+```
+
+Every field of :data:`DESIGN_FIELDS` enters the nondimensional blade parameter vector
+``p`` (:mod:`symrotor.parameters`) linearly, so each blade's ``p`` is an affine function of
+the design vector ``d``: ``p_b(d) = p_b0 + S_b (d - d_0)``. The solvers keep ``d``
+symbolic (:class:`symrotor.trim.TrimProblem`), so every derivative with respect to a design
+variable is exact. Internally each variable is scaled by its initial value (or by a unit
+for a field that starts at zero), so that IPOPT sees numbers of order one.
+
+This module is a schema: it imports no solver.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InputError
+from .parameters import PARAMETER_NAMES
+from .rotordata import RotorData
+from .validation import Field, check_table, check_tables
+
+@dataclass(frozen=True)
+class DesignField:
+    """How one blade field of the rotor file enters the parameter vector.
+
+    Attributes
+    ----------
+    entry : str
+        The parameter of :mod:`symrotor.parameters` it sets.
+    unit : str
+        Its unit in the file.
+    zero_scale : float
+        The scale of a variable whose initial value is zero, in the field's unit.
+    property_name : str
+        The attribute of :class:`symrotor.rotordata.BladeProperties` (SI, rad for angles).
+    in_degrees : bool
+        Whether the file gives it in degrees (the property is in rad).
+    """
+
+    entry: str
+    unit: str
+    zero_scale: float
+    property_name: str
+    in_degrees: bool = False
+
+    def per_unit(self, rotor: RotorData) -> float:
+        """The parameter entry per unit of the field (the field is linear in it)."""
+        m_ref = rotor.base_blade.mass_per_length
+        stiff = m_ref * rotor.omega**2 * rotor.radius**4
+        return {"mass": 1.0 / m_ref, "flap_stiffness": 1.0 / stiff, "lag_stiffness": 1.0 / stiff,
+                "torsion_stiffness": 1.0 / stiff, "pitch_offset": math.pi / 180.0 if self.in_degrees else 1.0,
+                "lift_slope": 1.0, "cd0": 1.0}[self.entry]
+
+
+DESIGN_FIELDS: dict[str, DesignField] = {
+    "mass_per_length": DesignField("mass", "kg/m", 1.0, "mass_per_length"),
+    "flap_stiffness": DesignField("flap_stiffness", "N m^2", 1e4, "flap_stiffness"),
+    "lag_stiffness": DesignField("lag_stiffness", "N m^2", 1e4, "lag_stiffness"),
+    "torsion_stiffness": DesignField("torsion_stiffness", "N m^2", 1e3, "torsion_stiffness"),
+    "pitch_offset_deg": DesignField("pitch_offset", "deg", 1.0, "pitch_offset", in_degrees=True),
+    "lift_slope": DesignField("lift_slope", "1/rad", 1.0, "lift_slope"),
+}
+
+VARIABLE_KEYS = {
+    "field": Field(str, "", choices=tuple(DESIGN_FIELDS)),
+    "lower": Field(float),
+    "upper": Field(float),
+}
+
+
+@dataclass(frozen=True)
+class DesignVariable:
+    """One design variable: a blade field of some blades.
+
+    Attributes
+    ----------
+    field : str
+        Its name in the rotor file (:data:`DESIGN_FIELDS`).
+    blades : tuple of int
+        The blades (0-based) it sets.
+    initial, lower, upper : float
+        In the field's unit.
+    scale : float
+        Its unit in the design vector ``d`` (``value = scale * d``).
+    """
+
+    field: str
+    blades: tuple
+    initial: float
+    lower: float
+    upper: float
+    scale: float
+
+    @property
+    def name(self) -> str:
+        """E.g. ``mass_per_length`` (rotor-wide) or ``mass_per_length[blade 2]``."""
+        return self.field if len(self.blades) != 1 else f"{self.field}[blade {self.blades[0] + 1}]"
+
+
+def _initial_value(rotor: RotorData, field: str, blade: int) -> float:
+    spec = DESIGN_FIELDS[field]
+    value = getattr(rotor.blades[blade], spec.property_name)
+    return math.degrees(value) if spec.in_degrees else value
+
+
+class DesignSpace:
+    """The design vector ``d`` of a rotor and each blade's parameter vector as a function of it.
+
+    Parameters
+    ----------
+    rotor : RotorData
+        The rotor the design starts from (its blades are the initial design).
+    variables : list of DesignVariable
+    source : str
+        Where the variables were declared, for messages.
+    """
+
+    def __init__(self, rotor: RotorData, variables: list[DesignVariable], source: str = "design") -> None:
+        self.rotor, self.variables, self.source = rotor, list(variables), source
+        seen = {}
+        for k, var in enumerate(self.variables):
+            for b in var.blades:
+                if (var.field, b) in seen:
+                    raise InputError(source, f"design.variables[{k}].blades",
+                                     f"blade {b + 1}'s {var.field} is already variable {seen[(var.field, b)] + 1}")
+                seen[(var.field, b)] = k
+
+    @property
+    def size(self) -> int:
+        """Number of design variables."""
+        return len(self.variables)
+
+    @property
+    def initial(self) -> np.ndarray:
+        """The initial design vector ``d_0``."""
+        return np.array([v.initial / v.scale for v in self.variables])
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper bounds of ``d``."""
+        return (np.array([v.lower / v.scale for v in self.variables]),
+                np.array([v.upper / v.scale for v in self.variables]))
+
+    def values(self, d: np.ndarray) -> dict[str, float]:
+        """Each variable's value in the field's unit, by :attr:`DesignVariable.name`."""
+        return {v.name: float(v.scale * x) for v, x in zip(self.variables, np.asarray(d).ravel())}
+
+    def sensitivity(self, b: int) -> np.ndarray:
+        """``S_b = dp_b/dd`` (n_p, n_d): constant, the design is affine."""
+        out = np.zeros((len(PARAMETER_NAMES), self.size))
+        for j, var in enumerate(self.variables):
+            if b in var.blades:
+                spec = DESIGN_FIELDS[var.field]
+                out[PARAMETER_NAMES.index(spec.entry), j] = spec.per_unit(self.rotor) * var.scale
+        return out
+
+    def parameters(self, b: int, d):
+        """Blade ``b``'s parameter vector at the design ``d`` (NumPy or CasADi)."""
+        p0 = self.rotor.parameters(b).vector()
+        return p0 + self.sensitivity(b) @ (d - self.initial)
+
+    def distinct_blades(self) -> list[int]:
+        """For each blade, the first blade that equals it at every design: same initial blade
+        and the same variables."""
+        def key(b):
+            return self.rotor.blades[b], tuple(j for j, v in enumerate(self.variables) if b in v.blades)
+        keys = [key(b) for b in range(self.rotor.n_blades)]
+        return [keys.index(k) for k in keys]
+
+    def blade_fields(self, d: np.ndarray) -> list[dict]:
+        """Per blade, the fields the design sets, in the file's units, at ``d``."""
+        out = [dict() for _ in range(self.rotor.n_blades)]
+        for var, x in zip(self.variables, np.asarray(d).ravel()):
+            for b in var.blades:
+                out[b][var.field] = float(var.scale * x)
+        return out
+
+
+def _blades(source: str, where: str, value, n_blades: int) -> tuple:
+    if value == "all":
+        return tuple(range(n_blades))
+    if (not isinstance(value, list) or not value or any(isinstance(b, bool) or not isinstance(b, int)
+                                                       or not 1 <= b <= n_blades for b in value)
+            or len(set(value)) != len(value)):
+        raise InputError(source, where, f"must be \"all\" or a list of distinct blade numbers in [1, {n_blades}]")
+    return tuple(b - 1 for b in value)
+
+
+def parse_variables(source: str, tables: list, rotor: RotorData, prefix: str = "design.variables") -> list:
+    """The design variables of ``[[design.variables]]`` tables.
+
+    A table with a list of blades gives one variable per blade; ``blades = "all"`` (the
+    default) one rotor-wide variable. Bounds must hold the initial design.
+    """
+    out = []
+    for k, table in enumerate(check_tables(source, prefix, tables)):
+        where = f"{prefix}[{k}]"
+        raw = dict(table)
+        blades_value = raw.pop("blades", "all")
+        values = check_table(source, where, raw, VARIABLE_KEYS)
+        blades = _blades(source, f"{where}.blades", blades_value, rotor.n_blades)
+        field, lo, hi = values["field"], values["lower"], values["upper"]
+        if not lo < hi:
+            raise InputError(source, f"{where}.upper", f"must be above lower = {lo:g} (got {hi:g})")
+        groups = [blades] if blades_value == "all" else [(b,) for b in blades]
+        for group in groups:
+            inits = {_initial_value(rotor, field, b) for b in group}
+            if len(inits) > 1:
+                raise InputError(source, f"{where}.blades",
+                                 f"the blades differ in {field} ({', '.join(f'{v:g}' for v in sorted(inits))}): "
+                                 f"give one variable per blade (a list of blade numbers)")
+            init = inits.pop()
+            if not lo <= init <= hi:
+                raise InputError(source, f"{where}.lower",
+                                 f"the bounds [{lo:g}, {hi:g}] {DESIGN_FIELDS[field].unit} exclude the initial "
+                                 f"design {init:g}")
+            scale = abs(init) if init != 0 else DESIGN_FIELDS[field].zero_scale
+            out.append(DesignVariable(field, group, init, lo, hi, scale))
+    if not out:
+        raise InputError(source, prefix, "no design variables")
+    return out
+
+
+def relative_variables(rotor: RotorData, changes: dict[str, float], blades: str | list = "all") -> list:
+    """Design variables of some fields, each within a relative change of its initial value,
+    e.g. ``{"mass_per_length": 0.05}`` for +-5 %."""
+    tables = []
+    for field, change in changes.items():
+        init = _initial_value(rotor, field, 0)
+        span = abs(init) * change if init else DESIGN_FIELDS[field].zero_scale * change
+        tables.append({"field": field, "blades": blades, "lower": init - span, "upper": init + span})
+    return parse_variables("design", tables, rotor)
+
+
+def blade_mass(rotor: RotorData, p) -> tuple:
+    """Mass (kg) of a blade's flexible part and its first moment about the shaft (kg m): the
+    centrifugal load ``Omega^2`` times it is what the hub carries. ``p`` NumPy or CasADi."""
+    m = p[PARAMETER_NAMES.index("mass")] * rotor.base_blade.mass_per_length
+    r, e = rotor.radius, rotor.root_offset
+    return m * (r - e), m * (r**2 - e**2) / 2
+
+
+#: The ``[design]`` table's scalar keys; ``variables`` is its array of tables.
+GOAL_KEYS = {
+    "objective": Field(str, "", choices=("cabin", "hub"), required=False, default="cabin"),
+    "harmonic": Field(int, "", 1, 20, required=False),
+    "frequency_margin": Field(float, "per rev", 0.0, 0.45, required=False, default=0.1),
+    "mass_change": Field(float, "", 0.0, 1.0, required=False, default=0.05),
+    "root_load_factor": Field(float, "", 1.0, 100.0, required=False, default=1.5),
+}
+
+
+@dataclass(frozen=True)
+class DesignGoal:
+    """What a design optimisation minimises and the limits it keeps.
+
+    Attributes
+    ----------
+    objective : str
+        ``"cabin"``: the sum of the squared amplitudes of the ``harmonic``/rev acceleration
+        at the points and directions (m/s^2)^2; ``"hub"``: the sum of the squared harmonic
+        hub forces (N^2) and moments over R (N^2).
+    harmonic : int
+        The rotor harmonic n (n Omega); default the blade count.
+    points, directions : tuple of str
+        Fuselage points and their directions (x, y, z) of the cabin objective.
+    frequency_margin : float
+        Least distance, per rev, of every rotating blade frequency (in vacuum) from an
+        integer multiple of the rotor speed.
+    mass_change : float
+        Largest relative change of each blade's mass and of its first moment.
+    root_load_factor : float
+        Each root load's peak over the revolution at most this times its initial peak.
+    """
+
+    objective: str
+    harmonic: int
+    points: tuple = ("port", "starboard")
+    directions: tuple = ("z",)
+    frequency_margin: float = 0.1
+    mass_change: float = 0.05
+    root_load_factor: float = 1.5
+
+
+def parse_goal(source: str, table: dict, n_blades: int, points: tuple) -> DesignGoal:
+    """The goal of a ``[design]`` table (its ``variables`` aside)."""
+    raw = {k: v for k, v in table.items() if k not in ("variables", "points", "directions")}
+    values = check_table(source, "design", raw, GOAL_KEYS)
+    pts = table.get("points", list(points))
+    dirs = table.get("directions", ["z"])
+    for name, value, allowed in (("points", pts, None), ("directions", dirs, ("x", "y", "z"))):
+        if (not isinstance(value, list) or not value or any(not isinstance(v, str) for v in value)
+                or len(set(value)) != len(value) or (allowed and any(v not in allowed for v in value))):
+            what = f"distinct names from {allowed}" if allowed else "distinct point names of the fuselage"
+            raise InputError(source, f"design.{name}", f"must be a non-empty list of {what}")
+    return DesignGoal(values["objective"], values.get("harmonic", n_blades), tuple(pts), tuple(dirs),
+                      values["frequency_margin"], values["mass_change"], values["root_load_factor"])
