@@ -92,7 +92,7 @@ TRIM_FIELDS = {
     "objective": Field(str, "", choices=OBJECTIVES, required=False, default="least_control"),
 }
 TRIM_VALUE_KEY = {"gross_mass": "gross_mass_kg", "thrust": "thrust_N", "CT": "CT"}
-TOP_LEVEL = ("rotor", "fuselage", "flight", "controls", "inflow", "overrides", "gust", "solver", "trim")
+TOP_LEVEL = ("rotor", "fuselage", "flight", "controls", "inflow", "overrides", "gust", "solver", "trim", "design")
 
 
 def swashplate_pitch(theta0, theta1c, theta1s, psi, spin: float = 1.0) -> tuple:

@@ -25,15 +25,19 @@ This module is a schema: it imports no solver.
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import os
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from .errors import InputError
 from .parameters import PARAMETER_NAMES
-from .rotordata import RotorData
-from .validation import Field, check_table, check_tables
+from .rotordata import BladeProperties, RotorData
+from .tomlout import toml_text
+from .validation import Field, check_table, check_tables, load_toml
 
 @dataclass(frozen=True)
 class DesignField:
@@ -310,3 +314,71 @@ def parse_goal(source: str, table: dict, n_blades: int, points: tuple) -> Design
             raise InputError(source, f"design.{name}", f"must be a non-empty list of {what}")
     return DesignGoal(values["objective"], values.get("harmonic", n_blades), tuple(pts), tuple(dirs),
                       values["frequency_margin"], values["mass_change"], values["root_load_factor"])
+
+
+#: Relative change of each field of the default design space (a case without ``[design]``
+#: variables): the blade's mass within the default mass change, its stiffnesses within 20 %.
+DEFAULT_CHANGES = {"mass_per_length": 0.05, "flap_stiffness": 0.2, "lag_stiffness": 0.2, "torsion_stiffness": 0.2}
+
+
+def load_design(case_path: str | Path, case, points: tuple) -> tuple[DesignSpace, DesignGoal]:
+    """The design space and goal of a case file's ``[design]`` table (defaults without one)."""
+    source = str(case_path)
+    table = load_toml(case_path).get("design", {})
+    if not isinstance(table, dict):
+        raise InputError(source, "design", "must be a table")
+    goal = parse_goal(source, table, case.rotor.n_blades, points)
+    if "variables" in table:
+        variables = parse_variables(source, table["variables"], case.rotor)
+    else:
+        changes = dict(DEFAULT_CHANGES, mass_per_length=goal.mass_change)
+        variables = relative_variables(case.rotor, changes)
+    return DesignSpace(case.rotor, variables, source), goal
+
+
+def _blade_table(blade: BladeProperties) -> dict:
+    """A rotor file's ``[blade]`` table of a resolved blade (stiffnesses in N m^2, not frequencies)."""
+    out = {"chord": blade.chord, "mass_per_length": blade.mass_per_length, "flap_stiffness": blade.flap_stiffness,
+           "lag_stiffness": blade.lag_stiffness, "torsion_stiffness": blade.torsion_stiffness, "km": blade.km,
+           "km1": blade.km1, "lift_slope": blade.lift_slope, "cd0": blade.cd0,
+           "structural_coupling": blade.structural_coupling}
+    if blade.pitch_offset:
+        out["pitch_offset_deg"] = math.degrees(blade.pitch_offset)
+    return out
+
+
+def designed_files(case_path: str | Path, space: DesignSpace, d: np.ndarray, out_dir: Path) -> dict[str, str]:
+    """The TOML texts of the design ``d``: a rotor file and a case file that names it.
+
+    The rotor file holds the case's blades at ``d`` (every blade that differs from blade 1
+    as an ``[[overrides]]`` entry with its properties), so the case file keeps only the
+    flight, controls, inflow, trim, gust and solver tables of the original case (its own
+    blade overrides are in the rotor now). The rotor's ``[reference]`` checks are dropped:
+    a new design need not have the old Lock number.
+    """
+    case_path = Path(case_path)
+    raw_case = load_toml(case_path)
+    rotor_path = case_path.parent / raw_case["rotor"]
+    raw_rotor = load_toml(rotor_path)
+    rotor = space.rotor
+    blades = [replace_blade(rotor.blades[b], space.blade_fields(d)[b]) for b in range(rotor.n_blades)]
+    raw_rotor = {k: v for k, v in raw_rotor.items() if k not in ("reference", "overrides")}
+    raw_rotor["blade"] = _blade_table(blades[0])
+    overrides = [{"blade": b + 1, **_blade_table(blades[b])} for b in range(1, rotor.n_blades) if blades[b] != blades[0]]
+    if overrides:
+        raw_rotor["overrides"] = overrides
+    new_case = {k: v for k, v in raw_case.items() if k not in ("overrides", "design")}
+    new_case["rotor"] = "rotor.toml"
+    if "fuselage" in raw_case:
+        new_case["fuselage"] = os.path.relpath(case_path.parent / raw_case["fuselage"], out_dir)
+    header = f"Written by symrotor optimize from {case_path}: the optimised design."
+    return {"rotor.toml": toml_text(raw_rotor, header), "case.toml": toml_text(new_case, header)}
+
+
+def replace_blade(blade: BladeProperties, values: dict) -> BladeProperties:
+    """``blade`` with design fields (in the file's units) set."""
+    changes = {}
+    for field, value in values.items():
+        spec = DESIGN_FIELDS[field]
+        changes[spec.property_name] = math.radians(value) if spec.in_degrees else value
+    return dataclasses.replace(blade, **changes)

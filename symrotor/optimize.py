@@ -328,7 +328,7 @@ def optimise(problem: OptimizationProblem, progress=None) -> OptimizationResult:
     interrupts.check()
     solve = time.perf_counter() - t1
     stats = nlp["solver"].stats()
-    z = np.asarray(sol["z"] if "z" in sol else sol["x"]).ravel()
+    z = np.asarray(sol["x"]).ravel()
     g = np.asarray(sol["g"]).ravel()
     viol = float(max(np.max(np.maximum(nlp["lbg"] - g, 0)), np.max(np.maximum(g - nlp["ubg"], 0))))
     n_x, n_d = nlp["n_x"], nlp["n_d"]
@@ -374,4 +374,4 @@ def reduced_gradient(problem: OptimizationProblem, d: np.ndarray, x_start: np.nd
                        [obj, ca.jacobian(obj, sym["x"]), ca.jacobian(obj, sym["d"])])
     gx, gd = (np.asarray(v) for v in jac(x, problem.case.mu, d))
     j, jx, jd = (np.asarray(v) for v in grad(x, problem.case.mu, d))
-    return float(j), (jd - jx @ np.linalg.solve(gx, gd)).ravel(), x
+    return float(j.item()), (jd - jx @ np.linalg.solve(gx, gd)).ravel(), x
