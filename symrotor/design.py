@@ -350,8 +350,9 @@ def _blade_table(blade: BladeProperties) -> dict:
 def designed_files(case_path: str | Path, space: DesignSpace, d: np.ndarray, out_dir: Path) -> dict[str, str]:
     """The TOML texts of the design ``d``: a rotor file and a case file that names it.
 
-    The rotor file holds the case's blades at ``d`` (every blade that differs from blade 1
-    as an ``[[overrides]]`` entry with its properties), so the case file keeps only the
+    The rotor file holds the case's blades at ``d`` (the ``[blade]`` table's blade with the
+    rotor-wide variables, every blade that differs from it as an ``[[overrides]]`` entry
+    with all its properties), so the case file keeps only the
     flight, controls, inflow, trim, gust and solver tables of the original case (its own
     blade overrides are in the rotor now). The rotor's ``[reference]`` checks are dropped:
     a new design need not have the old Lock number.
@@ -362,9 +363,12 @@ def designed_files(case_path: str | Path, space: DesignSpace, d: np.ndarray, out
     raw_rotor = load_toml(rotor_path)
     rotor = space.rotor
     blades = [replace_blade(rotor.blades[b], space.blade_fields(d)[b]) for b in range(rotor.n_blades)]
+    rotor_wide = {v.field: float(v.scale * x) for v, x in zip(space.variables, np.asarray(d).ravel())
+                  if len(v.blades) == rotor.n_blades}
+    base = replace_blade(rotor.base_blade, rotor_wide)
     raw_rotor = {k: v for k, v in raw_rotor.items() if k not in ("reference", "overrides")}
-    raw_rotor["blade"] = _blade_table(blades[0])
-    overrides = [{"blade": b + 1, **_blade_table(blades[b])} for b in range(1, rotor.n_blades) if blades[b] != blades[0]]
+    raw_rotor["blade"] = _blade_table(base)
+    overrides = [{"blade": b + 1, **_blade_table(blades[b])} for b in range(rotor.n_blades) if blades[b] != base]
     if overrides:
         raw_rotor["overrides"] = overrides
     new_case = {k: v for k, v in raw_case.items() if k not in ("overrides", "design")}

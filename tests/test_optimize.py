@@ -103,3 +103,25 @@ def test_design_input_errors_name_the_field():
         parse_variables("f.toml", [{"field": "lift_slope", "lower": 6.0, "upper": 7.0}], case.rotor)
     with pytest.raises(InputError, match=r"must be above lower"):
         parse_variables("f.toml", [{"field": "lift_slope", "blades": [1], "lower": 7.0, "upper": 6.0}], case.rotor)
+
+
+def test_written_design_reads_back_as_the_designed_blades(models_dir, tmp_path):
+    from symrotor.cases import load_case
+    from symrotor.design import designed_files, replace_blade
+
+    path = models_dir / "cases" / "rotor4_asym_mu015.toml"
+    case = load_case(path)
+    space = DesignSpace(case.rotor, parse_variables(str(path), [
+        {"field": "mass_per_length", "lower": 5.0, "upper": 7.0},
+        {"field": "pitch_offset_deg", "blades": [3], "lower": -1.0, "upper": 1.0}], case.rotor))
+    d = space.initial + np.array([0.02, 0.4])
+    for name, text in designed_files(path, space, d, tmp_path).items():
+        (tmp_path / name).write_text(text)
+    new = load_case(tmp_path / "case.toml")
+    fields = space.blade_fields(d)
+    for b in range(4):
+        # TOML keeps Python's shortest round-trip repr of every float: equal, not close.
+        assert new.rotor.blades[b] == replace_blade(case.rotor.blades[b], fields[b])
+    assert new.rotor.blades[0].lift_slope == pytest.approx(1.025 * A)  # the case's own override kept
+    assert math.degrees(new.rotor.blades[2].pitch_offset) == pytest.approx(0.4)
+    assert new.fuselage == case.fuselage and new.mu == case.mu and new.trim == case.trim
