@@ -38,7 +38,7 @@ from .models import build_blade_model
 from .modes import in_vacuum, natural_modes, steady_deflection
 from .parameters import PARAMETER_NAMES
 from .targets import TrimSpec
-from .trim import IterationWatch, TrimProblem
+from .trim import IterationWatch, TrimmedOutputs, TrimProblem
 from .vibration import DIRECTIONS
 from .vibration_objective import hub_harmonic, seat_accelerations
 
@@ -110,12 +110,7 @@ class OptimizationProblem:
                                      [ca.sum1(self.amplitude_sq)], ["x", "mu", "d"], ["J"])
         self.amplitudes = ca.Function("design_amplitudes", [sym["x"], sym["mu"], sym["d"]],
                                       [ca.sqrt(self.amplitude_sq)], ["x", "mu", "d"], ["amplitude"])
-        # Fresh symbols: called on its own input symbols, colloc_R would hand back its body,
-        # whose blade Functions have no derivatives, instead of a call with its custom Jacobian.
-        xs, mus, ds = (ca.MX.sym(k, sym[k].shape[0]) for k in ("x", "mu", "d"))
-        self.trim_equations = ca.Function(
-            "design_trim_equations", [xs, mus, ds],
-            [ca.vertcat(self.trim.colloc(xs, mus, ds), self.trim.small(xs, mus, ds))], ["x", "mu", "d"], ["g"])
+        self.trim_equations = self.trim.equations
 
     # -- objective -----------------------------------------------------------------
     def _amplitudes(self, transfer: CabinTransfer | None) -> tuple[list[str], ca.MX]:
@@ -346,10 +341,7 @@ def optimise(problem: OptimizationProblem, progress=None) -> OptimizationResult:
 
 
 def reduced_gradient(problem: OptimizationProblem, d: np.ndarray, x_start: np.ndarray | None = None) -> tuple:
-    """The trimmed objective ``J(x(d), d)`` and its exact gradient in ``d`` (implicit function theorem).
-
-    The trim equations ``g(x, d) = 0`` are square (one target per free control), so
-    ``dJ/dd = J_d - J_x g_x^-1 g_d``.
+    """The trimmed objective ``J(x(d), d)`` and its exact gradient in ``d`` (:class:`TrimmedOutputs`).
 
     Returns
     -------
@@ -359,19 +351,8 @@ def reduced_gradient(problem: OptimizationProblem, d: np.ndarray, x_start: np.nd
     x : numpy.ndarray
         The trim solution at ``d``.
     """
-    trim, sym = problem.trim, problem.trim.symbols
-    trim.start_clock()
-    x, info = trim.solve(problem.case.mu, x_start, d=d)
-    if not info["success"]:
-        raise ConvergenceError("trim", info["violation"], f"IPOPT status {info['status']}")
-    g = problem.trim_equations(sym["x"], sym["mu"], sym["d"])
-    if g.shape[0] != sym["x"].shape[0]:
-        raise ValueError("the trim is not square: the reduced gradient needs one target per free control")
-    jac = ca.Function("trim_jac", [sym["x"], sym["mu"], sym["d"]],
-                      [ca.jacobian(g, sym["x"]), ca.jacobian(g, sym["d"])])
-    obj = problem.objective(sym["x"], sym["mu"], sym["d"])
-    grad = ca.Function("objective_grad", [sym["x"], sym["mu"], sym["d"]],
-                       [obj, ca.jacobian(obj, sym["x"]), ca.jacobian(obj, sym["d"])])
-    gx, gd = (np.asarray(v) for v in jac(x, problem.case.mu, d))
-    j, jx, jd = (np.asarray(v) for v in grad(x, problem.case.mu, d))
-    return float(j.item()), (jd - jx @ np.linalg.solve(gx, gd)).ravel(), x
+    sym = problem.trim.symbols
+    trimmed = TrimmedOutputs(problem.trim, problem.objective(sym["x"], sym["mu"], sym["d"]))
+    x = trimmed.solve(problem.case.mu, d, x_start)
+    j, grad = trimmed.at(x, problem.case.mu, d)
+    return float(j.item()), grad.ravel(), x

@@ -285,8 +285,12 @@ class TrimProblem:
         self.outputs = self._output_function(self.totals, x, mu, d)
         # Fresh symbols: called on its own input symbols, colloc_R would hand back its body,
         # whose blade Functions have no derivatives, instead of a call with its custom Jacobian.
-        xs, ps = ca.MX.sym("xs", x.shape[0]), ca.MX.sym("ps", 1 + n_d)
-        g = ca.vertcat(self.colloc(xs, ps[0], ps[1:]), self.small(xs, ps[0], ps[1:]))
+        xs, mus, ds = ca.MX.sym("xs", x.shape[0]), ca.MX.sym("mus"), ca.MX.sym("ds", n_d)
+        self.equations = ca.Function("trim_equations", [xs, mus, ds],
+                                     [ca.vertcat(self.colloc(xs, mus, ds), self.small(xs, mus, ds))],
+                                     ["x", "mu", "d"], ["g"])
+        ps = ca.MX.sym("ps", 1 + n_d)
+        g = self.equations(xs, ps[0], ps[1:])
         obj = self.objective(xs, ps[0], ps[1:])
         self.n_g, self.n_x = g.shape[0], x.shape[0]
         self.watch = IterationWatch(self.n_x, self.n_g, 1 + n_d)
@@ -514,6 +518,52 @@ class TrimProblem:
         return {"thrust_N": float(thrust[0]), "CT": float(ct[0]), "H_N": float(force[0]), "Y_N": float(force[1]),
                 "Mx_Nm": float(mx[0]), "My_Nm": float(my[0]), "Q_Nm": float(torque[0]),
                 "beta1c_tip_deg": math.degrees(b1c[0]), "beta1s_tip_deg": math.degrees(b1s[0])}
+
+
+class TrimmedOutputs:
+    """Outputs ``y(x, mu, d)`` of a trim NLP with a design, and their exact derivative in the
+    design with the trim held (the implicit function theorem).
+
+    The trim equations ``g(x, mu, d) = 0`` are square (one target per free control), so
+    ``dy/dd = y_d - y_x g_x^-1 g_d``.
+
+    Parameters
+    ----------
+    problem : TrimProblem
+        Built with a design.
+    outputs : casadi.MX
+        A column of expressions of ``problem.symbols`` (x, mu, d).
+    """
+
+    def __init__(self, problem: "TrimProblem", outputs: ca.MX) -> None:
+        self.problem = problem
+        x, mu, d = (problem.symbols[k] for k in ("x", "mu", "d"))
+        xs, mus, ds = ca.MX.sym("xs", x.shape[0]), ca.MX.sym("mus"), ca.MX.sym("ds", d.shape[0])
+        g = problem.equations(xs, mus, ds)
+        if g.shape[0] != x.shape[0]:
+            raise ValueError("the trim is not square: its sensitivity needs one target per free control")
+        y = ca.Function("trimmed_outputs", [x, mu, d], [outputs])(xs, mus, ds)
+        self.jacobians = ca.Function("trimmed_jacobians", [xs, mus, ds],
+                                     [ca.jacobian(g, xs), ca.jacobian(g, ds), y, ca.jacobian(y, xs), ca.jacobian(y, ds)])
+
+    def solve(self, mu: float, d: np.ndarray, x_start: np.ndarray | None = None) -> np.ndarray:
+        """The trim solution at ``d``.
+
+        Raises
+        ------
+        ConvergenceError
+            With IPOPT's status and the constraint violation.
+        """
+        self.problem.start_clock()
+        x, info = self.problem.solve(mu, x_start, d=d)
+        if not info["success"]:
+            raise ConvergenceError("trim", info["violation"], f"IPOPT status {info['status']}")
+        return x
+
+    def at(self, x: np.ndarray, mu: float, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The outputs at a trim solution ``x`` of ``d`` and their total derivative ``dy/dd``."""
+        gx, gd, y, yx, yd = (np.asarray(v) for v in self.jacobians(x, mu, d))
+        return y.ravel(), yd - yx @ np.linalg.solve(gx, gd)
 
 
 def _solve_with_continuation(problem: TrimProblem, mu: float, progress: Progress) -> tuple[np.ndarray, dict, int]:
