@@ -155,6 +155,10 @@ class DesignSpace:
         """The initial design vector ``d_0``."""
         return np.array([v.initial / v.scale for v in self.variables])
 
+    def scales(self) -> np.ndarray:
+        """Each variable's unit in ``d``: a change of ``d`` times it is the change of the field."""
+        return np.array([v.scale for v in self.variables])
+
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper bounds of ``d``."""
         return (np.array([v.lower / v.scale for v in self.variables]),

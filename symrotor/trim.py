@@ -29,6 +29,7 @@ from dataclasses import dataclass, replace
 
 import casadi as ca
 import numpy as np
+import scipy.linalg
 
 from . import interrupts
 from .models import build_blade_model
@@ -73,6 +74,10 @@ TIME_LIMIT = 45.0
 CONTROL_BOUNDS = {name: tuple(math.radians(getattr(CONTROL_FIELDS[f"{name}_deg"], end)) for end in ("low", "high"))
                   for name in CONTROL_NAMES}
 INFLOW_BOUNDS = (INFLOW_FIELDS["lambda"].low, INFLOW_FIELDS["lambda"].high)
+#: Chord steps a trimmed sensitivity tries from a nearby solution before it calls IPOPT,
+#: and the residual they must reach (tighter than IPOPT's success, the same equations).
+NEWTON_STEPS = 50
+NEWTON_TOL = 1e-12
 #: A control closer than this to its bound (rad) is at the bound: the targets need more.
 BOUND_TOLERANCE = 1e-6
 
@@ -545,15 +550,37 @@ class TrimmedOutputs:
         y = ca.Function("trimmed_outputs", [x, mu, d], [outputs])(xs, mus, ds)
         self.jacobians = ca.Function("trimmed_jacobians", [xs, mus, ds],
                                      [ca.jacobian(g, xs), ca.jacobian(g, ds), y, ca.jacobian(y, xs), ca.jacobian(y, ds)])
+        self.residual = ca.Function("trim_residual", [xs, mus, ds], [g])
+        self._lu = None
+
+    def _newton(self, mu: float, d: np.ndarray, x: np.ndarray) -> np.ndarray | None:
+        """The trim from a nearby solution (a design changed a little) by Newton's method with
+        the Jacobian of the last :meth:`at` held (chord steps cost one residual each), instead
+        of an IPOPT run. None if it does not converge or leaves the bounds."""
+        if self._lu is None:
+            return None
+        for _ in range(NEWTON_STEPS):
+            g = np.asarray(self.residual(x, mu, d)).ravel()
+            if np.max(np.abs(g)) < NEWTON_TOL:
+                inside = np.all(x >= self.problem.lbx) and np.all(x <= self.problem.ubx)
+                return x if inside and not self.problem.at_bounds(x) else None
+            x = x - scipy.linalg.lu_solve(self._lu, g)
+            if not np.all(np.isfinite(x)):
+                return None
+        return None
 
     def solve(self, mu: float, d: np.ndarray, x_start: np.ndarray | None = None) -> np.ndarray:
-        """The trim solution at ``d``.
+        """The trim solution at ``d``: by Newton from ``x_start`` where that converges, else by IPOPT.
 
         Raises
         ------
         ConvergenceError
             With IPOPT's status and the constraint violation.
         """
+        if x_start is not None:
+            x = self._newton(mu, np.asarray(d, dtype=float), np.asarray(x_start, dtype=float))
+            if x is not None:
+                return x
         self.problem.start_clock()
         x, info = self.problem.solve(mu, x_start, d=d)
         if not info["success"]:
@@ -563,7 +590,8 @@ class TrimmedOutputs:
     def at(self, x: np.ndarray, mu: float, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The outputs at a trim solution ``x`` of ``d`` and their total derivative ``dy/dd``."""
         gx, gd, y, yx, yd = (np.asarray(v) for v in self.jacobians(x, mu, d))
-        return y.ravel(), yd - yx @ np.linalg.solve(gx, gd)
+        self._lu = scipy.linalg.lu_factor(gx)
+        return y.ravel(), yd - yx @ scipy.linalg.lu_solve(self._lu, gd)
 
 
 def _solve_with_continuation(problem: TrimProblem, mu: float, progress: Progress) -> tuple[np.ndarray, dict, int]:
