@@ -18,7 +18,9 @@ nose-up angular velocity:
   mid-chord normal velocity ``W12 = V3 + b omega1 / 2``: ``F_nc = pi rho b^2 dW12/dt e3``,
   and the moment about the elastic axis
   ``M_nc = -(b/2) F_nc - pi rho b^3 U_T omega1 / 2 - pi rho b^4 domega1/dt / 8``;
-* profile drag along the in-plane relative velocity: ``F_d = 1/2 rho c cd0 |V| V``.
+* profile drag along the in-plane relative velocity: ``F_d = 1/2 rho c cd0 |V| V``;
+* the section's own pitching moment (camber, or a trim tab's deflection) about the quarter
+  chord, nose up: ``M_0 = 1/2 rho c^2 cm0 |V|^2`` with ``|V|^2 = V2^2 + V3^2``.
 
 For a rigid airfoil in a steady stream these reduce to Theodorsen's quasi-steady lift
 ``pi rho b^2 (h'' + U alpha' - b a alpha'') + 2 pi rho U b (h' + U alpha + b (1/2 - a) alpha')``
@@ -62,12 +64,12 @@ def section_airloads() -> ca.Function:
     mid-chord normal velocity), ``omega1`` and ``omega1dot`` (nose-up angular velocity of
     the section and its rate), ``rho`` (air density over m_ref/R^2), ``chord`` (over R),
     ``a`` (lift slope, 1/rad), ``cd0``, ``nc`` (1 to include the non-circulatory terms,
-    0 to drop them).
+    0 to drop them), ``cm0`` (pitching-moment coefficient about the quarter chord, nose up).
 
     Outputs: ``force`` (3, section components), ``moment`` (nose-up moment about e1).
     """
     v2, v3, w34, w12d, om1, om1d = (ca.SX.sym(n) for n in ("V2", "V3", "W34", "W12dot", "omega1", "omega1dot"))
-    rho, chord, a, cd0, nc = (ca.SX.sym(n) for n in ("rho", "chord", "a", "cd0", "nc"))
+    rho, chord, a, cd0, nc, cm0 = (ca.SX.sym(n) for n in ("rho", "chord", "a", "cd0", "nc", "cm0"))
     b = 0.5 * chord
     ut = -v2
     lift = 0.5 * rho * chord * a * w34 * ca.vertcat(0, v3, ut)
@@ -76,11 +78,11 @@ def section_airloads() -> ca.Function:
     apparent = nc * ca.pi * rho * b**2 * w12d
     force = lift + drag + ca.vertcat(0, 0, apparent)
     moment = nc * (-0.5 * b * apparent - 0.5 * ca.pi * rho * b**3 * ut * om1
-                   - ca.pi * rho * b**4 * om1d / 8)
+                   - ca.pi * rho * b**4 * om1d / 8) + 0.5 * rho * chord**2 * cm0 * (v2**2 + v3**2)
     return ca.Function(
         "section_airloads",
-        [v2, v3, w34, w12d, om1, om1d, rho, chord, a, cd0, nc],
+        [v2, v3, w34, w12d, om1, om1d, rho, chord, a, cd0, nc, cm0],
         [force, moment],
-        ["V2", "V3", "W34", "W12dot", "omega1", "omega1dot", "rho", "chord", "a", "cd0", "nc"],
+        ["V2", "V3", "W34", "W12dot", "omega1", "omega1dot", "rho", "chord", "a", "cd0", "nc", "cm0"],
         ["force", "moment"],
     )

@@ -47,18 +47,21 @@ import numpy as np
 
 from . import aero
 from . import kinematics as kin
-from .blade import (BladeSymbols, ExpressionModel, build_structure, section_airloads, section_flows,
+from .blade import (BladeSymbols, ExpressionModel, build_structure, point_masses, section_airloads, section_flows,
                     structural_residual)
 from .codegen import cache_dir, cache_key
 from .discretisation import BladeDiscretisation
 from .io import atomic_path
-from .quadrature import cumulative_matrix, gauss_legendre
 
 #: Generators of the structural Lagrangian, in the order of the exponent tuples.
 GENERATORS = ("thd", "spin", "cp", "sp", "ct", "st", "cr", "sr")
 
 #: The six blade properties the ordered Lagrangian density is linear in.
 LINEAR_PROPERTIES = ("m", "mk1", "mk2", "EIf", "EIl", "GJ")
+
+#: The spanwise distribution (:data:`symrotor.parameters.DISTRIBUTED`) each linear property
+#: follows: the section's mass and rotary inertia go with the mass.
+PROPERTY_DISTRIBUTION = ("mass", "mass", "mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness")
 
 #: Local deflections of a station by order in the ordering scheme: deflections, slopes,
 #: twist and their rates are first order; the foreshortening u and its rates second order.
@@ -117,6 +120,13 @@ def generator_values(theta, theta_dot, par: dict) -> dict:
             "ct": ca.cos(theta), "st": ca.sin(theta), "cr": ca.cos(coupled), "sr": ca.sin(coupled)}
 
 
+def node_factors(par: dict, disc: BladeDiscretisation) -> list[list]:
+    """Per linear property, the nodal factors of its distribution (``[1]`` on a uniform blade)."""
+    if not disc.n_nodes:
+        return [[1.0]] * len(LINEAR_PROPERTIES)
+    return [par[f"{name}_factors"] for name in PROPERTY_DISTRIBUTION]
+
+
 def linear_property_values(par: dict) -> list:
     """``P = (m, m k_m1^2, m k_m2^2, EI_flap, EI_lag, GJ)`` from the parameter entries."""
     m = par["mass"]
@@ -165,10 +175,10 @@ class SpanStations:
 
     def __init__(self, disc: BladeDiscretisation) -> None:
         self.disc = disc
-        length = 1.0 - disc.root_offset
-        self.x, self.w = gauss_legendre(disc.n_gauss, 0.0, length)
+        self.x, self.w, self.cum = disc.quadrature()
         self.shapes = disc.shape_matrices(self.x)
-        self.cum = cumulative_matrix(disc.n_gauss, 0.0, length)
+        self.tab = disc.tab_weights(self.x)
+        self.hats = disc.hat_functions(self.x)
 
     def _field(self, key: str, field: str, coords: ca.SX) -> ca.SX:
         mat = self.shapes[key]
@@ -208,18 +218,24 @@ class SpanStations:
 
 
 def _lagrangian_in_generators(stations: SpanStations) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
-    """The ordered Lagrangian of the discretisation with symbolic generators and properties."""
+    """The ordered Lagrangian of the discretisation with symbolic generators and properties.
+
+    The properties are nodal: ``prop[j, k]`` is property ``j`` times its distribution's
+    factor at node ``k``, interpolated to each station by the hat functions (one node of
+    weight 1 on a uniform blade), so the span integrals become per-node tensors.
+    """
     n = stations.disc.n_dof
     q, qd = ca.SX.sym("q", n), ca.SX.sym("qd", n)
     gen = ca.SX.sym("gen", len(GENERATORS))
-    prop = ca.SX.sym("prop", len(LINEAR_PROPERTIES))
+    prop = ca.SX.sym("prop", len(LINEAR_PROPERTIES), stations.hats.shape[1])
     loc = stations.locals(q, qd)
     density = _density_in_generators()
     lag = 0
     for g in range(len(stations.x)):
         defl = ca.vertcat(*[loc[k][g] for k in ("v", "w", "vp", "wp", "vpp", "wpp", "phi", "phip", "u")])
         rate = ca.vertcat(*[loc[k][g] for k in ("vd", "wd", "vpd", "wpd", "phid", "ud")])
-        lag += stations.w[g] * density(stations.x[g], defl, rate, stations.disc.root_offset, gen, prop)
+        local = ca.mtimes(prop, ca.DM(stations.hats[g]))
+        lag += stations.w[g] * density(stations.x[g], defl, rate, stations.disc.root_offset, gen, local)
     return lag, ca.vertcat(q, qd), gen, prop
 
 
@@ -265,8 +281,8 @@ def _monomial_terms(coef_row: np.ndarray, nz: int) -> dict[tuple, float]:
     return terms
 
 
-def structural_terms(disc: BladeDiscretisation) -> list[tuple[int, tuple, tuple, float]]:
-    """The lean Lagrangian as ``(property index, generator exponents, z monomial, value)`` rows.
+def structural_terms(disc: BladeDiscretisation) -> list[tuple[int, int, tuple, tuple, float]]:
+    """The lean Lagrangian as ``(property index, node, generator exponents, z monomial, value)`` rows.
 
     ``z = (q, q')``; a z monomial is a tuple of indices (empty for the constant). Cached on
     disk (the fit takes seconds), keyed by the discretisation and the sources.
@@ -280,12 +296,13 @@ def structural_terms(disc: BladeDiscretisation) -> list[tuple[int, tuple, tuple,
     rows = []
     candidates = candidate_generators()
     for j, name in enumerate(LINEAR_PROPERTIES):
-        part = ca.substitute(ca.jacobian(lag, prop[j]), prop, ca.DM.zeros(prop.shape[0]))
-        monomials = candidates[name]
-        coef = _fit_generators(_taylor_tensors(part, z, gen), monomials, seed=j)
-        for a, mono in enumerate(monomials):
-            for zmono, value in _monomial_terms(coef[a], z.shape[0]).items():
-                rows.append((j, mono, zmono, float(value)))
+        for node in range(prop.shape[1]):
+            part = ca.substitute(ca.jacobian(lag, prop[j, node]), ca.vec(prop), ca.DM.zeros(prop.numel()))
+            monomials = candidates[name]
+            coef = _fit_generators(_taylor_tensors(part, z, gen), monomials, seed=j)
+            for a, mono in enumerate(monomials):
+                for zmono, value in _monomial_terms(coef[a], z.shape[0]).items():
+                    rows.append((j, node, mono, zmono, float(value)))
     path.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as fh:
@@ -295,16 +312,17 @@ def structural_terms(disc: BladeDiscretisation) -> list[tuple[int, tuple, tuple,
 
 def _rows_to_arrays(rows: list) -> dict:
     zidx = np.full((len(rows), 3), -1, dtype=np.int64)
-    for r, (_, _, zm, _) in enumerate(rows):
+    for r, (_, _, _, zm, _) in enumerate(rows):
         zidx[r, :len(zm)] = zm
     return {"prop": np.array([r[0] for r in rows], dtype=np.int64),
-            "gen": np.array([r[1] for r in rows], dtype=np.int64).reshape(len(rows), len(GENERATORS)),
-            "z": zidx, "value": np.array([r[3] for r in rows])}
+            "node": np.array([r[1] for r in rows], dtype=np.int64),
+            "gen": np.array([r[2] for r in rows], dtype=np.int64).reshape(len(rows), len(GENERATORS)),
+            "z": zidx, "value": np.array([r[4] for r in rows])}
 
 
 def _rows_from_arrays(data) -> list:
-    return [(int(j), tuple(int(v) for v in g), tuple(int(v) for v in zi if v >= 0), float(val))
-            for j, g, zi, val in zip(data["prop"], data["gen"], data["z"], data["value"])]
+    return [(int(j), int(k), tuple(int(v) for v in g), tuple(int(v) for v in zi if v >= 0), float(val))
+            for j, k, g, zi, val in zip(data["prop"], data["node"], data["gen"], data["z"], data["value"])]
 
 
 # -- aerodynamics at one station ------------------------------------------------------------
@@ -312,7 +330,7 @@ def _station_airload_inputs() -> tuple[dict, ca.SX, ca.SX]:
     """Symbols of a station's locals (by name) and of the flight and blade inputs it needs."""
     local = {k: ca.SX.sym(k) for k in FIRST_ORDER + SECOND_ORDER}
     names = ("theta", "theta_dot", "theta_ddot", "air_x", "air_y", "air_z", "air_x_dot", "air_y_dot",
-             "air_z_dot", "spin", "cp", "sp", "rho", "chord", "lift_slope", "cd0", "nc")
+             "air_z_dot", "spin", "cp", "sp", "rho", "chord", "lift_slope", "cd0", "nc", "cm0")
     inputs = ca.SX.sym("inputs", len(names))
     return local, inputs, ca.vertcat(*[local[k] for k in FIRST_ORDER + SECOND_ORDER])
 
@@ -326,7 +344,7 @@ def station_conjugate_loads(root_offset: float) -> ca.Function:
     truncated at first order: it multiplies the first-order foreshortening rate direction.
     """
     loc, inputs, lvec = _station_airload_inputs()
-    (th, thd, thdd, ax, ay, az, axd, ayd, azd, spin, cp, sp, rho, chord, a0, cd0, nc) = ca.vertsplit(inputs)
+    (th, thd, thdd, ax, ay, az, axd, ayd, azd, spin, cp, sp, rho, chord, a0, cd0, nc, cm0) = ca.vertsplit(inputs)
     x = ca.SX.sym("x")
     defl = ca.vertcat(loc["v"], loc["w"], loc["vp"], loc["wp"], 0, 0, loc["phi"], 0, loc["u"])
     rate = ca.vertcat(loc["vd"], loc["wd"], loc["vpd"], loc["wpd"], loc["phid"], loc["ud"])
@@ -339,7 +357,7 @@ def station_conjugate_loads(root_offset: float) -> ca.Function:
     states = ca.vertcat(*[loc[k] for k in moving], th, thd, air)
     state_rates = ca.vertcat(*[loc[k] for k in rates], thd, thdd, air_dot)
     w12dot, om1dot = ca.jtimes(w12, states, state_rates), ca.jtimes(om[0], states, state_rates)
-    force, moment = aero.section_airloads()(v2, v3, w34, w12dot, om[0], om1dot, rho, chord, a0, cd0, nc)
+    force, moment = aero.section_airloads()(v2, v3, w34, w12dot, om[0], om1dot, rho, chord, a0, cd0, nc, cm0)
     conj = ca.vertcat(ca.mtimes(rot.T, force),
                       moment * ca.jacobian(om[0], ca.vertcat(loc["vpd"], loc["wpd"], loc["phid"])).T)
     eps = ca.SX.sym("eps")
@@ -370,7 +388,7 @@ class LeanBladeModel(ExpressionModel):
         if disc.ordering != "second_order":
             raise ValueError("the lean blade model is the second-order (ordered) form")
         super().__init__(disc)
-        self.symbols = BladeSymbols(disc.n_dof)
+        self.symbols = BladeSymbols(disc)
         self.stations = SpanStations(disc)
 
     # -- structure ---------------------------------------------------------------------------
@@ -380,22 +398,32 @@ class LeanBladeModel(ExpressionModel):
         sym = self.symbols
         gens = generator_values(sym.theta[0], sym.pitch[1], sym.par)
         props = linear_property_values(sym.par)
+        nodal = node_factors(sym.par, self.disc)
         z = ca.vertcat(sym.q, sym.qd)
         coef: dict[tuple, ca.SX] = {}
         factor: dict[tuple, ca.SX] = {}
-        for j, mono, zmono, value in structural_terms(self.disc):
-            if (j, mono) not in factor:
-                f = props[j]
+        for j, node, mono, zmono, value in structural_terms(self.disc):
+            if (j, node, mono) not in factor:
+                f = props[j] if not self.disc.n_nodes else props[j] * nodal[j][node]
                 for name, k in zip(GENERATORS, mono):
                     f = f * gens[name] ** k if k else f
-                factor[(j, mono)] = f
-            coef[zmono] = coef.get(zmono, 0) + value * factor[(j, mono)]
+                factor[(j, node, mono)] = f
+            coef[zmono] = coef.get(zmono, 0) + value * factor[(j, node, mono)]
         lag = 0
         for zmono, c in coef.items():
             for i in zmono:
                 c = c * z[i]
             lag += c
-        return lag
+        # The concentrated masses are single stations: their ordered energy directly.
+        return lag + self._points_and_energy[1]
+
+    @cached_property
+    def _points_and_energy(self) -> tuple[list, ca.SX]:
+        return point_masses(self.disc, self.symbols)
+
+    @cached_property
+    def _points(self) -> list:
+        return self._points_and_energy[0]
 
     @cached_property
     def _structural_residual(self) -> ca.SX:
@@ -419,7 +447,8 @@ class LeanBladeModel(ExpressionModel):
         inputs = self._station_inputs()
         conj, radial = [], []
         for g in range(len(st.x)):
-            s, f = fun(st.x[g], ca.vertcat(*[loc[k][g] for k in FIRST_ORDER + SECOND_ORDER]), inputs)
+            here = ca.vertcat(inputs, st.tab[g] * sym.par["cm0"])
+            s, f = fun(st.x[g], ca.vertcat(*[loc[k][g] for k in FIRST_ORDER + SECOND_ORDER]), here)
             conj.append(s)
             radial.append(f)
         # The radial force does work through the foreshortening rate u' = cum(-(v' v'' + w' w'')):
@@ -440,6 +469,6 @@ class LeanBladeModel(ExpressionModel):
     @cached_property
     def _exact_stations(self) -> tuple[list, list, list]:
         """The reference's station kinematics, flows and airloads (for root loads and flow)."""
-        stations, _ = build_structure(self.disc, self.symbols)
+        stations, _, _ = build_structure(self.disc, self.symbols)
         flows = section_flows(self.symbols, stations)
         return stations, flows, section_airloads(self.symbols, stations, flows)

@@ -10,6 +10,12 @@ Stiffness of each field is given either as the first non-rotating clamped-free f
 (per rev of ``rotor.omega``) or directly (``flap_stiffness`` etc. in N m^2); exactly one
 of the two. Frequencies are turned into stiffness with the mass of the blade they belong
 to: a mass override keeps the base blade's stiffness unless a frequency is also given.
+
+Beyond the uniform blade, a file may place a trim tab (``blade.tab_start``, ``tab_end``
+with its ``tab_cm0``), concentrated masses (``[[masses]]``) and piecewise-linear spanwise
+distributions of mass and stiffness (``[distribution]``, factors of the ``[blade]``
+values). Where they are is structure, the same for every blade (part of the
+discretisation); their values are blade parameters, overridable per blade.
 """
 
 from __future__ import annotations
@@ -21,9 +27,9 @@ from pathlib import Path
 
 from .discretisation import ORDERINGS, BladeDiscretisation
 from .errors import InputError
-from .parameters import BladeParameters
+from .parameters import BladeFeatures, BladeParameters
 from .shapes import clamped_free_root, torsion_root
-from .validation import Field, check_table, check_tables, check_value, load_toml
+from .validation import Field, check_list, check_table, check_tables, check_value, load_toml
 
 # Every number is bounded on both sides, so that no overflow, underflow to zero or NaN can
 # reach a solver: the bounds are far outside any helicopter rotor, well inside what double
@@ -48,7 +54,23 @@ BLADE_FIELDS = {
     "flap_stiffness": Field(float, "N m^2", 0.0, 1e12, low_open=True, required=False),
     "lag_stiffness": Field(float, "N m^2", 0.0, 1e12, low_open=True, required=False),
     "torsion_stiffness": Field(float, "N m^2", 0.0, 1e12, low_open=True, required=False),
+    "tab_cm0": Field(float, "", -0.2, 0.2, required=False, default=0.0),
 }
+
+#: Where the trim tab is, r/R (structure: in ``[blade]`` only, not overridable).
+TAB_FIELDS = {"tab_start": Field(float, "(r/R)", 0.0, 1.0, required=False, default=0.0),
+              "tab_end": Field(float, "(r/R)", 0.0, 1.0, required=False, default=1.0)}
+
+#: A concentrated mass, ``[[masses]]``: station (structure), mass and chordwise offset.
+MASS_FIELDS = {"station": Field(float, "(r/R)", 0.0, 1.0, low_open=True),
+               "mass": Field(float, "kg", 0.0, 1e4),
+               "offset": Field(float, "m", -10.0, 10.0, required=False, default=0.0)}
+POINT_MASS_FIELD, POINT_OFFSET_FIELD = MASS_FIELDS["mass"], MASS_FIELDS["offset"]
+
+#: The spanwise distributions, ``[distribution]``: nodes r/R and a factor per node and property.
+DISTRIBUTION_STATION_FIELD = Field(float, "(r/R)", 0.0, 1.0)
+DISTRIBUTION_FACTOR_FIELD = Field(float, "", 0.0, 100.0, low_open=True)
+DISTRIBUTED_KEYS = ("mass_per_length", "flap_stiffness", "lag_stiffness", "torsion_stiffness")
 
 #: Alternative stiffness inputs: first non-rotating frequency per rev, by stiffness key.
 FREQUENCY_KEYS = {
@@ -86,7 +108,7 @@ REFERENCE_TOLERANCE = 0.005
 
 
 @dataclass(frozen=True)
-class BladeProperties:
+class BladeProperties(BladeFeatures):
     """Physical properties of one blade, SI (``km``, ``km1`` over R).
 
     Attributes
@@ -107,6 +129,14 @@ class BladeProperties:
         Hodges-Ormiston's R, 0..1.
     pitch_offset : float
         rad, added to the swash-plate pitch.
+    tab_cm0 : float
+        Section pitching-moment coefficient on the trim tab (quarter chord, nose up).
+    point_mass, point_offset : tuple of float
+        Concentrated masses (kg) and their chordwise offsets (m, towards the leading edge),
+        one per ``[[masses]]`` station.
+    mass_factors, flap_stiffness_factors, lag_stiffness_factors, torsion_stiffness_factors : tuple of float
+        Nodal factors of the spanwise distributions of ``mass_per_length`` and the
+        stiffnesses (empty without ``[distribution]``).
     """
 
     chord: float
@@ -120,6 +150,7 @@ class BladeProperties:
     cd0: float
     structural_coupling: float
     pitch_offset: float = 0.0
+    tab_cm0: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -221,6 +252,13 @@ class RotorData:
             cd0=b.cd0,
             air_density=self.air_density * self.radius**2 / m_ref,
             noncirculatory=1.0 if self.noncirculatory else 0.0,
+            cm0=b.tab_cm0,
+            point_mass=tuple(mass / (m_ref * self.radius) for mass in b.point_mass),
+            point_offset=tuple(offset / self.radius for offset in b.point_offset),
+            mass_factors=b.mass_factors,
+            flap_stiffness_factors=b.flap_stiffness_factors,
+            lag_stiffness_factors=b.lag_stiffness_factors,
+            torsion_stiffness_factors=b.torsion_stiffness_factors,
         )
 
     def force_scale(self) -> float:
@@ -293,27 +331,79 @@ def _check_blade(source: str, prefix: str, b: BladeProperties, radius: float) ->
             check_value(source, f"{prefix}.{f.name}", getattr(b, f.name), replace(spec, required=True))
 
 
-def _base_blade(source: str, table: dict, rotor: dict) -> BladeProperties:
-    values = check_table(source, "blade", table, BLADE_FIELDS, extra_ok=tuple(FREQUENCY_FIELDS))
+def _base_blade(source: str, table: dict, rotor: dict, features: dict) -> BladeProperties:
+    """The ``[blade]`` table's blade, with the file's concentrated masses and distributions."""
+    values = check_table(source, "blade", table, BLADE_FIELDS, extra_ok=tuple(FREQUENCY_FIELDS) + tuple(TAB_FIELDS))
     values = _resolve_stiffness(source, "blade", values, table, rotor)
-    blade = BladeProperties(**values)
+    blade = BladeProperties(**values, **features)
     _check_blade(source, "blade", blade, rotor["radius"])
     return blade
 
 
-OVERRIDE_KEYS = ("blade", "scale", "pitch_offset_deg")
+def _tab_span(source: str, table: dict) -> tuple[float, float]:
+    """``(tab_start, tab_end)`` of ``[blade]``, r/R."""
+    tab = check_table(source, "blade", {k: v for k, v in table.items() if k in TAB_FIELDS}, TAB_FIELDS)
+    if tab["tab_start"] >= tab["tab_end"]:
+        raise InputError(source, "blade.tab_end", f"must be > blade.tab_start = {tab['tab_start']:g} (r/R)")
+    return tab["tab_start"], tab["tab_end"]
+
+
+def _masses(source: str, tables: list, root: float) -> tuple[tuple, dict]:
+    """Stations (r/R) and the base blade's masses and offsets of the ``[[masses]]`` tables."""
+    stations, masses, offsets = [], [], []
+    for k, table in enumerate(tables):
+        values = check_table(source, f"masses[{k}]", table, MASS_FIELDS)
+        if values["station"] <= root:
+            raise InputError(source, f"masses[{k}].station",
+                             f"must be in ({root:g}, 1] (r/R, outboard of the clamp; got {values['station']:g})")
+        stations.append(values["station"])
+        masses.append(values["mass"])
+        offsets.append(values["offset"])
+    return tuple(stations), {"point_mass": tuple(masses), "point_offset": tuple(offsets)}
+
+
+def _distribution_factors(source: str, prefix: str, table: dict, n_nodes: int, base: dict | None) -> dict:
+    """The factor lists of a ``[distribution]`` table, by BladeProperties field; a property
+    not given keeps ``base``'s factors (all 1 in the file's own table)."""
+    out = {}
+    for key in DISTRIBUTED_KEYS:
+        name = f"{key.removesuffix('_per_length')}_factors"
+        if key in table:
+            out[name] = tuple(check_list(source, f"{prefix}.{key}", table[key], DISTRIBUTION_FACTOR_FIELD,
+                                         length=n_nodes))
+        else:
+            out[name] = base[name] if base is not None else (1.0,) * n_nodes
+    return out
+
+
+def _distribution(source: str, table: dict, root: float) -> tuple[tuple, dict]:
+    """Nodes (r/R) and the base blade's factors of the ``[distribution]`` table."""
+    check_table(source, "distribution", table, {}, extra_ok=("stations",) + DISTRIBUTED_KEYS)
+    nodes = check_list(source, "distribution.stations", table.get("stations"), DISTRIBUTION_STATION_FIELD,
+                       min_length=2)
+    if nodes[0] < root or any(b <= a for a, b in zip(nodes, nodes[1:])):
+        raise InputError(source, "distribution.stations",
+                         f"must increase strictly, from at least rotor.root_offset / radius = {root:g} (r/R)")
+    return tuple(nodes), _distribution_factors(source, "distribution", table, len(nodes), None)
+
+
+OVERRIDE_KEYS = ("blade", "scale", "pitch_offset_deg", "masses", "mass_offsets", "distribution")
 
 
 def _override(source: str, k: int, table: dict, base: BladeProperties, rotor: dict) -> tuple[int, BladeProperties]:
     """Apply one ``[[overrides]]`` table to the base blade; return (0-based index, blade)."""
     prefix = f"overrides[{k}]"
-    physical = {n: replace(s, required=False) for n, s in BLADE_FIELDS.items()}
+    physical = {n: replace(s, required=False, default=None) for n, s in BLADE_FIELDS.items()}
+    for key in TAB_FIELDS:
+        if key in table:
+            raise InputError(source, f"{prefix}.{key}", "where the tab is is the same for every blade: set it in [blade]")
     values = check_table(source, prefix, table, physical, extra_ok=OVERRIDE_KEYS + tuple(FREQUENCY_FIELDS))
     if "blade" not in table:
         raise InputError(source, f"{prefix}.blade", f"missing (the blade number, 1..{rotor['n_blades']})")
     index = check_value(source, f"{prefix}.blade", table["blade"], Field(int, "", 1, rotor["n_blades"]))
     props = {f.name: getattr(base, f.name) for f in fields(base)}
     props.update(values)
+    props.update(_override_features(source, prefix, table, base))
     for key, fkey in FREQUENCY_KEYS.items():
         if fkey in table:
             props.pop(key)
@@ -331,6 +421,28 @@ def _override(source: str, k: int, table: dict, base: BladeProperties, rotor: di
     return index - 1, blade
 
 
+def _override_features(source: str, prefix: str, table: dict, base: BladeProperties) -> dict:
+    """A blade's own concentrated masses, offsets and distribution factors from an override;
+    where they are stays the file's."""
+    out = {}
+    n_points = len(base.point_mass)
+    for key, name, spec in (("masses", "point_mass", POINT_MASS_FIELD),
+                            ("mass_offsets", "point_offset", POINT_OFFSET_FIELD)):
+        if key in table:
+            if not n_points:
+                raise InputError(source, f"{prefix}.{key}", "the rotor file has no [[masses]] stations")
+            out[name] = tuple(check_list(source, f"{prefix}.{key}", table[key], spec, length=n_points))
+    if "distribution" in table:
+        dist = table["distribution"]
+        n_nodes = len(base.mass_factors)
+        if not n_nodes:
+            raise InputError(source, f"{prefix}.distribution", "the rotor file has no [distribution] stations")
+        check_table(source, f"{prefix}.distribution", dist, {}, extra_ok=DISTRIBUTED_KEYS)
+        current = {f.name: getattr(base, f.name) for f in fields(base)}
+        out.update(_distribution_factors(source, f"{prefix}.distribution", dist, n_nodes, current))
+    return out
+
+
 def _check_reference(source: str, ref: dict, data: RotorData) -> None:
     implied = {"lock_number": data.lock_number(), "solidity": data.solidity}
     for key, value in ref.items():
@@ -341,7 +453,7 @@ def _check_reference(source: str, ref: dict, data: RotorData) -> None:
             )
 
 
-TOP_LEVEL = ("rotor", "blade", "air", "model", "aero", "reference", "overrides")
+TOP_LEVEL = ("rotor", "blade", "air", "model", "aero", "reference", "overrides", "masses", "distribution")
 
 
 def parse_rotor(raw: dict, source: str, extra_overrides: list | None = None,
@@ -369,7 +481,13 @@ def parse_rotor(raw: dict, source: str, extra_overrides: list | None = None,
     rotor = check_table(source, "rotor", raw["rotor"], ROTOR_FIELDS)
     if rotor["root_offset"] >= 0.5 * rotor["radius"]:
         raise InputError(source, "rotor.root_offset", f"must be in [0, {0.5 * rotor['radius']:g}) m (half the radius)")
-    base = _base_blade(source, raw["blade"], rotor)
+    root = rotor["root_offset"] / rotor["radius"]
+    if not isinstance(raw["blade"], dict):
+        raise InputError(source, "blade", "must be a table")
+    tab_span = _tab_span(source, raw["blade"])
+    mass_stations, point_values = _masses(source, check_tables(source, "masses", raw.get("masses", [])), root)
+    nodes, factors = _distribution(source, raw["distribution"], root) if "distribution" in raw else ((), {})
+    base = _base_blade(source, raw["blade"], rotor, {**point_values, **factors})
     air = check_table(source, "air", raw["air"], AIR_FIELDS)
     model = check_table(source, "model", raw["model"], MODEL_FIELDS)
     if model["flap_modes"] + model["lag_modes"] + model["torsion_modes"] == 0:
@@ -388,7 +506,8 @@ def parse_rotor(raw: dict, source: str, extra_overrides: list | None = None,
     disc = BladeDiscretisation(
         flap_modes=model["flap_modes"], lag_modes=model["lag_modes"],
         torsion_modes=model["torsion_modes"], root_offset=rotor["root_offset"] / rotor["radius"],
-        ordering=model["ordering"], n_gauss=model["n_gauss"],
+        ordering=model["ordering"], n_gauss=model["n_gauss"], tab_span=tab_span,
+        point_masses=mass_stations, distribution_stations=nodes,
     )
     aero = check_table(source, "aero", raw.get("aero", {}), AERO_FIELDS)
     data = RotorData(

@@ -24,7 +24,7 @@ def _rigid_section(nc):
     v2, v3, w34, w12 = aero.section_flow()(rot, ca.vertcat(0, 0, -hd), ca.vertcat(ald, 0, 0), ca.vertcat(0, -u, 0), B)
     # The rate of the mid-chord normal velocity along the motion.
     w12dot = ca.jtimes(w12, ca.vertcat(h, hd, al, ald, u), ca.vertcat(hd, hdd, ald, aldd, ud))
-    force, moment = aero.section_airloads()(v2, v3, w34, w12dot, ald, aldd, RHO, 2 * B, 2 * np.pi, 0.0, nc)
+    force, moment = aero.section_airloads()(v2, v3, w34, w12dot, ald, aldd, RHO, 2 * B, 2 * np.pi, 0.0, nc, 0.0)
     lift = ca.mtimes(rot.T, force)[2]
     x = ca.vertcat(h, hd, hdd, al, ald, aldd, ud)
     return ca.Function("rigid_section", [x, u], [ca.jacobian(ca.vertcat(lift, moment), x),
@@ -60,6 +60,6 @@ def test_greenberg_pulsating_stream_term():
 def test_profile_drag_along_the_stream():
     # A section at zero incidence: the drag 1/2 rho U^2 c c_d0 acts along the stream (-y).
     v2, v3 = -U, 0.0
-    force, moment = aero.section_airloads()(v2, v3, v3, 0.0, 0.0, 0.0, RHO, 2 * B, 2 * np.pi, 0.012, 1.0)
+    force, moment = aero.section_airloads()(v2, v3, v3, 0.0, 0.0, 0.0, RHO, 2 * B, 2 * np.pi, 0.012, 1.0, 0.0)
     assert np.asarray(force).ravel() == pytest.approx([0.0, -0.5 * RHO * U**2 * 2 * B * 0.012, 0.0], rel=1e-9)
     assert float(moment) == 0.0
