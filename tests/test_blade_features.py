@@ -163,3 +163,104 @@ def test_tab_twist_is_linear_in_cm0_and_vanishes_without_it():
     q0, _ = _tab_twist(model, 0.0, 0.05)
     assert q2 == pytest.approx(-3 * q1, rel=1e-12)
     assert np.max(np.abs(q0)) == 0.0
+
+
+# -- concentrated masses -----------------------------------------------------------------------
+def _flap_frequencies(n_flap, p, **features):
+    from symrotor.models import build_blade_model
+    from symrotor.modes import natural_modes
+
+    model = build_blade_model(BladeDiscretisation(n_flap, 0, 0, ordering="second_order", n_gauss=24, **features))
+    return np.array([m.frequency for m in natural_modes(model, p.vector())])
+
+
+def _tip_mass_roots(ratio, count=3):
+    """Roots beta of a non-rotating cantilever with a tip mass M = ratio m L:
+    1 + cos b cosh b + ratio b (cos b sinh b - sin b cosh b) = 0 (Blevins, Formulas for
+    Natural Frequency and Mode Shape, 1979, table 8-8); the frequency is b^2 sqrt(EI/mL^4)."""
+    from scipy.optimize import brentq
+
+    def f(b):
+        return 1 + np.cos(b) * np.cosh(b) + ratio * b * (np.cos(b) * np.sinh(b) - np.sin(b) * np.cosh(b))
+    grid = np.linspace(0.3, 12.0, 2000)
+    signs = np.flatnonzero(np.sign(f(grid[:-1])) != np.sign(f(grid[1:])))
+    return np.array([brentq(f, grid[i], grid[i + 1]) for i in signs[:count]])
+
+
+def test_tip_mass_cantilever_converges_to_the_closed_form():
+    # Non-rotating, M = m L / 2 at the tip. The uniform blade's modes have no shear at the
+    # tip where the mass needs one, so Rayleigh-Ritz converges from above and only
+    # algebraically (measured ~ n^-3): errors of the first frequency 6.8e-3 (1 mode),
+    # 1.4e-4 (4), 1.8e-5 (8).
+    exact = _tip_mass_roots(0.5) ** 2
+    p = uniform_blade(km2=0.0, omega=0.0).replace(flap_stiffness=1.0, point_mass=(0.5,), point_offset=(0.0,))
+    rows = [_flap_frequencies(n, p, point_masses=(1.0,))[:3] for n in (3, 4, 6, 8)]
+    errors = np.array([r / exact - 1 for r in rows])
+    assert np.all(errors > 0) and np.all(np.diff(errors, axis=0) < 0)
+    assert errors[-1, 0] < 2e-5 and errors[-1, 2] < 1.1e-3
+    assert errors[-1, 0] < 0.15 * errors[1, 0]  # halving the mode gap: at least n^-2.7
+
+
+@pytest.mark.parametrize("station, mass", [(1.0, 0.5), (0.6, 0.8)])
+def test_rotating_point_mass_against_finite_elements(station, mass):
+    # Rotating (EI = 0.02 m Omega^2 R^4: first flap ~1.1/rev): the mass adds its inertia and
+    # the centrifugal tension M Omega^2 r_M inboard of it. Reference: Hermite-cubic finite
+    # elements with the same tension (tests/reference_beam.py, 200 elements; halving the
+    # elements moves them by at most 2.2e-6). Measured Ritz errors with 10 modes: tip mass
+    # 9.8e-6, 5.7e-5, 4.2e-4; at 0.6 R 1.3e-5, 2.9e-4, 2.0e-4 (4 modes: up to 9e-3).
+    from reference_beam import fe_flap_frequencies
+
+    p = uniform_blade(km2=0.0).replace(flap_stiffness=0.02, point_mass=(mass,), point_offset=(0.0,))
+    got = _flap_frequencies(10, p, point_masses=(station,))[:3]
+    ref = fe_flap_frequencies(lambda r: 0.02 * np.ones_like(r), np.ones_like, omega=1.0,
+                              points=((station, mass),), n_el=200)
+    assert np.all(got >= ref * (1 - 3e-6))  # Ritz from above, within the reference's own error
+    assert got == pytest.approx(ref, rel=5e-4)
+
+
+def test_offset_mass_is_a_tip_inertia_in_torsion():
+    # Torsion only, non-rotating: a mass M at chordwise offset d at the tip is a tip inertia
+    # J = M d^2 on a rod of polar inertia I = m k_m^2: beta tan beta = I / J, omega = beta
+    # sqrt(GJ / I) (Blevins 1979, table 8-19). The sign of d cannot matter.
+    from scipy.optimize import brentq
+
+    from symrotor.models import build_blade_model
+    from symrotor.modes import natural_modes
+
+    # The uniform rod's modes have no twist rate at the tip, where the inertia needs one, so
+    # the Ritz frequency converges from above only like 1/n (measured errors 1.07e-2, 5.4e-3,
+    # 2.7e-3, 1.36e-3 with 2, 4, 8, 16 modes); the 1/n Richardson extrapolation of 4 and 8
+    # modes is within 2.5e-5.
+    gj, km_sq, mass, d = 0.002, 2 * 0.02**2, 0.3, 0.03
+    ratio = km_sq / (mass * d**2)
+    exact = brentq(lambda b: b * np.tan(b) - ratio, 1e-6, np.pi / 2 - 1e-9) * np.sqrt(gj / km_sq)
+    for offset in (d, -d):
+        p = uniform_blade(km1=0.02, km2=0.02, omega=0.0).replace(torsion_stiffness=gj, point_mass=(mass,),
+                                                                   point_offset=(offset,))
+        got = {}
+        for n in (4, 8):
+            disc = BladeDiscretisation(0, 0, n, ordering="second_order", n_gauss=24, point_masses=(1.0,))
+            got[n] = natural_modes(build_blade_model(disc), p.vector())[0].frequency / exact - 1
+        assert 0 < got[8] < 3e-3 and got[8] == pytest.approx(got[4] / 2, rel=0.05)
+        assert abs(2 * got[8] - got[4]) < 5e-5
+
+
+def test_root_loads_include_the_offset_mass():
+    # Undeflected, pitched blade in vacuum: the hub carries the centrifugal force of the
+    # blade and of the mass at (r_M, d cos theta, d sin theta):
+    # F = Omega^2 (int m r + M r_M, M d cos theta, 0), and the mass's moment about the
+    # clamp r_M x F_M = M Omega^2 (-d^2 sin theta cos theta, d r_M sin theta, 0).
+    from symrotor.models import build_blade_model
+
+    r_m, mass, d, theta, omega = 0.7, 0.4, 0.05, 0.2, 1.3
+    for form in ("fast", "reference"):
+        model = build_blade_model(BladeDiscretisation(2, 2, 1, ordering="second_order", point_masses=(r_m,)), form)
+        p = uniform_blade(km2=0.0, omega=omega).replace(air_density=0.0, point_mass=(mass,), point_offset=(d,))
+        zero = np.zeros(model.disc.n_dof)
+        force, moment = (np.asarray(a).ravel() for a in
+                         model.root_loads(zero, zero, zero, [theta, 0, 0], 0.0, np.zeros(6), p.vector()))
+        c, s = np.cos(theta), np.sin(theta)
+        assert force == pytest.approx(omega**2 * np.array([0.5 + mass * r_m, mass * d * c, 0.0]), abs=1e-14)
+        blade_moment = np.zeros(3)  # a blade on the radial axis: its centrifugal force has no moment
+        assert moment == pytest.approx(blade_moment + mass * omega**2 * np.array([-d**2 * s * c, d * r_m * s, 0.0]),
+                                       abs=1e-14)
