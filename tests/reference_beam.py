@@ -92,5 +92,7 @@ def fe_flap_frequencies(ei, mass, e=0.0, omega=1.0, points=(), breaks=(), n_el=1
         node = int(np.argmin(np.abs(edges - rk)))
         m[2 * node, 2 * node] += mk
     free = slice(2, ndof)  # clamped: w and w' of the root node
-    ev = eigh(k[free, free], m[free, free], eigvals_only=True)
-    return np.sqrt(ev[:count])
+    # The lowest eigenvalues of (K, M) lose digits to K's condition (~n_el^4); the highest of
+    # (M, K), their inverses, are as accurate as the largest entries.
+    mu = eigh(m[free, free], k[free, free], eigvals_only=True)
+    return 1.0 / np.sqrt(mu[::-1][:count])

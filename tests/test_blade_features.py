@@ -205,16 +205,16 @@ def test_tip_mass_cantilever_converges_to_the_closed_form():
 def test_rotating_point_mass_against_finite_elements(station, mass):
     # Rotating (EI = 0.02 m Omega^2 R^4: first flap ~1.1/rev): the mass adds its inertia and
     # the centrifugal tension M Omega^2 r_M inboard of it. Reference: Hermite-cubic finite
-    # elements with the same tension (tests/reference_beam.py, 200 elements; halving the
-    # elements moves them by at most 2.2e-6). Measured Ritz errors with 10 modes: tip mass
-    # 9.8e-6, 5.7e-5, 4.2e-4; at 0.6 R 1.3e-5, 2.9e-4, 2.0e-4 (4 modes: up to 9e-3).
+    # elements with the same tension (tests/reference_beam.py, 150 elements; 100 elements
+    # differ by at most 1.4e-8). Measured Ritz errors with 10 modes: tip mass 9.7e-6,
+    # 5.6e-5, 4.2e-4; at 0.6 R 1.3e-5, 2.9e-4, 2.0e-4 (4 modes: up to 9e-3).
     from reference_beam import fe_flap_frequencies
 
     p = uniform_blade(km2=0.0).replace(flap_stiffness=0.02, point_mass=(mass,), point_offset=(0.0,))
     got = _flap_frequencies(10, p, point_masses=(station,))[:3]
     ref = fe_flap_frequencies(lambda r: 0.02 * np.ones_like(r), np.ones_like, omega=1.0,
-                              points=((station, mass),), n_el=200)
-    assert np.all(got >= ref * (1 - 3e-6))  # Ritz from above, within the reference's own error
+                              points=((station, mass),), n_el=150)
+    assert np.all(got >= ref * (1 - 1e-8))  # Ritz from above, within the reference's own error
     assert got == pytest.approx(ref, rel=5e-4)
 
 
@@ -264,3 +264,77 @@ def test_root_loads_include_the_offset_mass():
         blade_moment = np.zeros(3)  # a blade on the radial axis: its centrifugal force has no moment
         assert moment == pytest.approx(blade_moment + mass * omega**2 * np.array([-d**2 * s * c, d * r_m * s, 0.0]),
                                        abs=1e-14)
+
+
+# -- spanwise distributions --------------------------------------------------------------------
+TAPER = {"nodes": (0.0, 0.5, 1.0), "flap": (1.5, 1.0, 0.4), "mass": (1.3, 1.0, 0.6)}
+
+
+def _distributed(p, flap=(1.0, 1.0, 1.0), mass=(1.0, 1.0, 1.0), lag=(1.0, 1.0, 1.0), torsion=(1.0, 1.0, 1.0)):
+    return p.replace(mass_factors=mass, flap_stiffness_factors=flap, lag_stiffness_factors=lag,
+                     torsion_stiffness_factors=torsion)
+
+
+@pytest.mark.parametrize("omega", [0.0, 1.0])
+def test_kinked_taper_converges_to_finite_elements(omega):
+    # EI and m linear on [0, 0.5] and on [0.5, 1] with a kink between (EI 1.5 -> 1 -> 0.4,
+    # m 1.3 -> 1 -> 0.6 times the uniform values), non-rotating and rotating at 1.27/rev.
+    # Reference: Hermite-cubic finite elements with a node on the kink (150 elements; 100
+    # differ by at most 2e-8). Ritz on the uniform blade's modes converges from above;
+    # measured relative errors of the first three flap frequencies:
+    #   modes    Omega = 0                       Omega = 1
+    #     3    4.0e-5  3.5e-4  1.4e-2        1.3e-4  1.1e-3  1.4e-2
+    #     4    6.8e-7  2.0e-4  7.9e-4        5.0e-5  8.6e-5  1.4e-3
+    #     6    4.4e-7  1.2e-5  3.6e-5        7.3e-6  6.5e-6  6.1e-5
+    #     8    5.7e-8  2.8e-6  6.4e-6        2.0e-6  9.5e-7  8.0e-6
+    #    10    5.4e-8  5.7e-7  1.4e-6        6.4e-7  5.7e-7  1.1e-6
+    from reference_beam import fe_flap_frequencies
+
+    nodes, ef, mf = TAPER["nodes"], TAPER["flap"], TAPER["mass"]
+    ref = fe_flap_frequencies(lambda r: 0.02 * np.interp(r, nodes, ef), lambda r: np.interp(r, nodes, mf),
+                              omega=omega, breaks=(0.5,), n_el=150)
+    p = _distributed(uniform_blade(km2=0.0, omega=omega).replace(flap_stiffness=0.02), flap=ef, mass=mf)
+    errors = np.array([_flap_frequencies(n, p, distribution_stations=nodes)[:3] / ref - 1 for n in (3, 4, 6, 8, 10)])
+    assert np.all(errors > -1e-8) and np.all(np.diff(errors, axis=0) < 1e-9)
+    assert np.all(errors[-1] < 2e-6) and np.all(errors[-1] < 1e-2 * errors[0])  # 3 -> 10 modes: >= 100 times
+
+
+def test_unit_factors_are_the_uniform_blade():
+    # A distribution of all-1 factors is the uniform blade; only the quadrature differs: two
+    # segments of 16 points against one of 40, which resolves the smooth integrands to
+    # round-off (a single 16-point rule is 2e-9 off in the root loads, from the foreshortening).
+    from symrotor.models import build_blade_model
+
+    rng = np.random.default_rng(4)
+    plain = BladeDiscretisation(3, 3, 2, root_offset=0.05, ordering="second_order", n_gauss=40)
+    split = BladeDiscretisation(3, 3, 2, root_offset=0.05, ordering="second_order", n_gauss=16,
+                                distribution_stations=(0.05, 0.4, 1.0))
+    args = _random_point(rng, plain)
+    p = _distributed(uniform_blade(km2=0.024, root_offset=0.05))
+    p_plain = p.replace(mass_factors=(), flap_stiffness_factors=(), lag_stiffness_factors=(), torsion_stiffness_factors=())
+    args_plain = args[:-1] + [p_plain.replace(cm0=0.0).vector()]
+    args_split = args[:-1] + [p.replace(cm0=0.0).vector()]
+    for fun in ("jacobians", "root_loads"):
+        for a, b in zip(getattr(build_blade_model(split), fun)(*args_split),
+                        getattr(build_blade_model(plain), fun)(*args_plain)):
+            assert _relative_gap(a, b) < 1e-12, fun
+
+
+def test_modal_root_loads_follow_the_root_stiffness_and_its_slope():
+    # M = EI(0) kappa(0) and S = b1 x dM/dx with dM/dx = EI'(0) kappa + EI kappa': with one
+    # factor f for all three stiffnesses, M = f(0) M_u and S = f(0) S_u + f'(0) b1 x M_u, where
+    # _u is the uniform blade at the same coordinates.
+    from symrotor.models import build_blade_model
+
+    nodes, factors = (0.0, 0.25, 1.0), (1.6, 1.2, 0.5)
+    dist = BladeDiscretisation(3, 3, 2, ordering="second_order", distribution_stations=nodes)
+    uni = BladeDiscretisation(3, 3, 2, ordering="second_order")
+    rng = np.random.default_rng(8)
+    q, pitch = 0.02 * rng.standard_normal(dist.n_dof), [0.2, 0.0, 0.0]
+    p = uniform_blade(coupling=0.6)
+    m_u, s_u = (np.asarray(a).ravel() for a in build_blade_model(uni).root_loads_modal(q, pitch, p.vector()))
+    pd = _distributed(p, flap=factors, lag=factors, torsion=factors)
+    m_d, s_d = (np.asarray(a).ravel() for a in build_blade_model(dist).root_loads_modal(q, pitch, pd.vector()))
+    slope = (factors[1] - factors[0]) / 0.25
+    assert m_d == pytest.approx(factors[0] * m_u, rel=1e-13)
+    assert s_d == pytest.approx(factors[0] * s_u + slope * np.cross([1.0, 0.0, 0.0], m_u), rel=1e-12, abs=1e-15)
