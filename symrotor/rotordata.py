@@ -25,6 +25,8 @@ import math
 from dataclasses import astuple, dataclass, fields, replace
 from pathlib import Path
 
+import numpy as np
+
 from .discretisation import ORDERINGS, BladeDiscretisation
 from .errors import InputError
 from .parameters import BladeFeatures, BladeParameters
@@ -203,12 +205,27 @@ class RotorData:
         """Rotor solidity ``N c / (pi R)`` of the base blade."""
         return self.n_blades * self.base_blade.chord / (math.pi * self.radius)
 
-    def lock_number(self, blade: BladeProperties | None = None) -> float:
-        """Lock number ``rho a c R^4 / I_b`` with ``I_b`` the flap inertia about the hub."""
+    def flap_inertia(self, blade: BladeProperties | None = None) -> float:
+        """Flap inertia about the shaft axis ``I_b = int_e^R m r^2 dr + sum M_k r_k^2``, kg m^2,
+        with the mass distribution and the concentrated masses (the base blade by default)."""
         b = blade or self.base_blade
         r, e = self.radius, self.root_offset
-        inertia = b.mass_per_length * (r**3 - e**3) / 3.0
-        return self.air_density * b.lift_slope * b.chord * r**4 / inertia
+        if not b.mass_factors:
+            distributed = b.mass_per_length * (r**3 - e**3) / 3.0
+        else:
+            # The quadrature's segments end on the distribution's nodes: exact for m r^2.
+            disc = self.discretisation
+            x, w, _ = disc.quadrature()
+            factor = disc.hat_functions(x) @ np.asarray(b.mass_factors)
+            distributed = b.mass_per_length * r**3 * float(np.sum(w * factor * (disc.root_offset + x) ** 2))
+        points = sum(m * (station * r) ** 2 for m, station in zip(b.point_mass, self.discretisation.point_masses))
+        return distributed + points
+
+    def lock_number(self, blade: BladeProperties | None = None) -> float:
+        """Lock number ``rho a c R^4 / I_b`` with ``I_b`` the flap inertia about the shaft
+        (:meth:`flap_inertia`)."""
+        b = blade or self.base_blade
+        return self.air_density * b.lift_slope * b.chord * self.radius**4 / self.flap_inertia(b)
 
     def fingerprint(self) -> str:
         """A hash of everything that defines the rotor's equations (not the file it came from):
@@ -278,7 +295,8 @@ class RotorData:
         return self.force_scale() * self.radius
 
     def nonrotating_frequencies(self, index: int = 0) -> dict[str, float]:
-        """First clamped-free frequency of each field of blade ``index``, per rev."""
+        """First clamped-free frequency of each field of blade ``index``, per rev, of its uniform
+        values (the ``[blade]`` table's, after overrides: without distributions or masses)."""
         b = self.blades[index]
         m, length = b.mass_per_length, self.length
         beta1 = clamped_free_root(1)
