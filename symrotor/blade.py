@@ -1,8 +1,10 @@
 """Symbolic flap-lag-torsion model of a hingeless blade (Hodges-Ormiston), in CasADi.
 
-The blade is a uniform, untwisted, inextensible beam with coincident elastic, mass and
-tension axes, clamped at the root offset ``e`` and pitched at the root. Its lead, flap
-and twist deflections are expanded in non-rotating clamped-free modes (Ritz/Galerkin):
+The blade is an untwisted, inextensible beam with coincident elastic, mass and tension
+axes, clamped at the root offset ``e`` and pitched at the root; uniform, or with
+piecewise-linear mass and stiffness, concentrated masses on the chord line and a trim
+tab's section moment (docs/theory.md section 4a). Its lead, flap and twist deflections
+are expanded in the uniform blade's non-rotating clamped-free modes (Ritz/Galerkin):
 
 ``v = sum V_i(xi) q_v,i``, ``w = sum W_i(xi) q_w,i``, ``phi = sum P_i(xi) q_phi,i``,
 
