@@ -128,3 +128,15 @@ def test_flap_inertia_counts_the_distribution_and_the_masses(models_dir, tmp_pat
     assert rotor.flap_inertia() == pytest.approx(inner + outer + 0.8 * (0.9 * r) ** 2 + 0.2 * r**2, rel=1e-13)
     plain = load_rotor(models_dir / "rotor_4blade.toml")
     assert plain.flap_inertia() == pytest.approx(5.9 * r**3 / 3, rel=1e-15)
+
+
+def test_design_rotor_is_the_paper_rotor_at_neutral_values(models_dir):
+    # models/rotor_4blade_design.toml: the paper's rotor with a tab, a tip weight station and
+    # a 3-node distribution at neutral values; its [reference] Lock number still holds.
+    design, plain = load_rotor(models_dir / "rotor_4blade_design.toml"), load_rotor(models_dir / "rotor_4blade.toml")
+    names = parameter_names(design.discretisation)
+    p = dict(zip(names, design.parameters(0).vector()))
+    assert {k: v for k, v in p.items() if k in parameter_names()} == dict(zip(parameter_names(),
+                                                                               plain.parameters(0).vector()))
+    assert p["point_mass[0]"] == 0.0 and all(p[n] == 1.0 for n in names if "_factors[" in n)
+    assert design.lock_number() == pytest.approx(plain.lock_number(), rel=1e-14)
