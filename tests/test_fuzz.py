@@ -176,7 +176,8 @@ def bad_values(spec: Field) -> list:
 
 def test_every_number_of_every_schema_is_bounded():
     # Bounded on both sides, so that no overflow or NaN reaches a solver.
-    schemas = {**ROTOR_SCHEMA, **case_schema(4), **FUSELAGE_SCHEMA, **STATE_SCHEMA}
+    schemas = {**ROTOR_SCHEMA, **FEATURE_SCHEMA, **case_schema(4), **FUSELAGE_SCHEMA, **STATE_SCHEMA}
+    assert rotordata.DISTRIBUTION_STATION_FIELD.high is not None and rotordata.DISTRIBUTION_FACTOR_FIELD.high is not None
     loose = [f"{t}.{k}" for t, specs in schemas.items() for k, s in specs.items()
              if s.kind in (int, float) and (s.low is None or s.high is None)]
     assert not loose, loose
@@ -185,6 +186,10 @@ def test_every_number_of_every_schema_is_bounded():
 ROTOR_SCHEMA = {"rotor": rotordata.ROTOR_FIELDS, "blade": {**rotordata.BLADE_FIELDS, **rotordata.FREQUENCY_FIELDS},
                 "air": rotordata.AIR_FIELDS, "aero": rotordata.AERO_FIELDS, "model": rotordata.MODEL_FIELDS,
                 "reference": rotordata.REFERENCE_FIELDS}
+
+
+#: The blade features' scalar fields (issue 14), fuzzed on a rotor file that has a mass.
+FEATURE_SCHEMA = {"blade": rotordata.TAB_FIELDS, "masses.0": rotordata.MASS_FIELDS}
 
 
 def case_schema(n_blades: int) -> dict:
@@ -294,6 +299,15 @@ def test_every_bad_value_of_a_rotor_file(work):
         path = _write(work, "bad_rotor.toml", raw)
         refused("rotor values", ["modes", path, "--plot", work.outputs / "fan.png"], work.outputs, (str(path), key))
     print(f"\nrotor values: {COUNT['rotor values']} members")
+
+
+def test_every_bad_value_of_a_feature(work):
+    base = _copy(work.rotor)
+    base["masses"] = [{"station": 1.0, "mass": 0.0, "offset": 0.0}]
+    for raw, key in value_members(base, FEATURE_SCHEMA):
+        path = _write(work, "bad_rotor.toml", raw)
+        refused("feature values", ["modes", path, "--plot", work.outputs / "fan.png"], work.outputs, (str(path), key))
+    print(f"\nfeature values: {COUNT['feature values']} members")
 
 
 def test_every_bad_value_of_a_case_file(work):
