@@ -100,6 +100,16 @@ class BladeParameters(BladeFeatures):
         scalars = [getattr(self, name) for name in PARAMETER_NAMES]
         return np.array(scalars + [v for group in VECTOR_GROUPS for v in getattr(self, group)], dtype=float)
 
+    @classmethod
+    def from_vector(cls, p, disc=None) -> "BladeParameters":
+        """The parameters of a vector ``p`` laid out for discretisation ``disc``
+        (:func:`parameter_names`; the inverse of :meth:`vector`)."""
+        p = np.asarray(p, dtype=float).ravel()
+        if len(p) != len(parameter_names(disc)):
+            raise ValueError(f"p has {len(p)} entries; the discretisation needs {len(parameter_names(disc))}")
+        values = unpack(p, disc)
+        return cls(**{k: float(v) if k in PARAMETER_NAMES else tuple(float(x) for x in v) for k, v in values.items()})
+
     def replace(self, **changes) -> "BladeParameters":
         """Return a copy with some entries changed."""
         values = {f.name: getattr(self, f.name) for f in fields(self)}

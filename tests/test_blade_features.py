@@ -87,6 +87,9 @@ def test_parameter_layout_names_every_entry():
     assert len(vec) == len(names)
     assert vec[names.index("point_offset[1]")] == 0.02 and vec[names.index("lag_stiffness_factors[0]")] == 7.0
     assert unpack(vec, disc)["mass_factors"] == [1.0, 2.0, 3.0]
+    assert type(p).from_vector(vec, disc) == p
+    with pytest.raises(ValueError, match="the discretisation needs 32"):
+        type(p).from_vector(vec[:-1], disc)
     with pytest.raises(ValueError, match="point_mass has 0 entries"):
         check_layout(uniform_blade(), disc)
 
