@@ -11,7 +11,8 @@ part is left out). Here ``C_c`` is exact: the derivative of the trimmed periodic
 A full nonlinear trim of the adjusted rotor at each condition confirms the result.
 
 The adjustments a mechanic can make (:data:`ADJUSTMENTS`): the pitch-link length, as a
-pitch offset of the blade (deg). The inverse problem (:func:`identify`) fits one blade's
+pitch offset of the blade (deg); the trim tab, as the section pitching-moment coefficient
+over the tab's span; a balance weight (kg) at the rotor's first ``[[masses]]`` station. The inverse problem (:func:`identify`) fits one blade's
 error of one kind (lift slope, pitch, mass) to measured 1/rev accelerations by
 Gauss-Newton on the same exact derivatives, for every blade and kind, and ranks the
 hypotheses by their residual.
@@ -28,7 +29,7 @@ import scipy.optimize
 
 from .cabin import CabinTransfer
 from .cases import Case
-from .design import DesignSpace, parse_variables
+from .design import DesignSpace, design_field, parse_variables
 from .errors import InputError
 from .targets import TrimSpec
 from .trim import TrimmedOutputs, TrimProblem
@@ -37,7 +38,8 @@ from .vibration_objective import hub_harmonic, seat_accelerations
 
 #: Mechanic's adjustments: the design field each is, its range and whether that is a factor
 #: of the blade's value (else a change, in the field's unit).
-ADJUSTMENTS = {"pitch": ("pitch_offset_deg", -2.0, 2.0, False)}
+ADJUSTMENTS = {"pitch": ("pitch_offset_deg", -2.0, 2.0, False), "tab": ("tab_cm0", -0.02, 0.02, False),
+               "weight": ("masses[0].mass", -1.0, 1.0, False)}
 #: Blade errors the identification can fit (and that :func:`balance` can undo, to check it).
 ERRORS = {"lift_slope": ("lift_slope", 0.8, 1.2, True), "pitch": ("pitch_offset_deg", -3.0, 3.0, False),
           "mass": ("mass_per_length", 0.8, 1.2, True)}
@@ -54,9 +56,12 @@ TIKHONOV = 0.05
 def _per_blade(case: Case, field: str, low: float, high: float, relative: bool) -> list[dict]:
     """A ``[[design.variables]]`` table per blade for ``field``; ``relative`` bounds are factors."""
     tables = []
+    ref = design_field(case.source, "--adjust", field, case.rotor)
     for b, blade in enumerate(case.rotor.blades):
-        init = math.degrees(blade.pitch_offset) if field == "pitch_offset_deg" else getattr(blade, field)
+        init = ref.value(blade)
         lo, hi = (init * low, init * high) if relative else (init + low, init + high)
+        if field.startswith("masses"):  # a weight can be taken off only down to none
+            lo = max(lo, 0.0)
         tables.append({"field": field, "blades": [b + 1], "lower": min(lo, hi), "upper": max(lo, hi)})
     return tables
 

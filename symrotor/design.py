@@ -13,7 +13,8 @@ lower = 5.605
 upper = 6.195
 ```
 
-Every field of :data:`DESIGN_FIELDS` enters the nondimensional blade parameter vector
+Every field a design may name (:func:`design_field`: the scalar ones of
+:data:`SCALAR_FIELDS`, a concentrated mass or offset, a distribution factor at a node) enters the nondimensional blade parameter vector
 ``p`` (:mod:`symrotor.parameters`) linearly, so each blade's ``p`` is an affine function of
 the design vector ``d``: ``p_b(d) = p_b0 + S_b (d - d_0)``. The solvers keep ``d``
 symbolic (:class:`symrotor.trim.TrimProblem`), so every derivative with respect to a design
@@ -28,13 +29,14 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .errors import InputError
-from .parameters import PARAMETER_NAMES
+from .parameters import parameter_names, unpack
 from .rotordata import BladeProperties, RotorData
 from .tomlout import toml_text
 from .validation import Field, check_table, check_tables, load_toml
@@ -45,44 +47,113 @@ class DesignField:
 
     Attributes
     ----------
+    name : str
+        The field as a design file names it, e.g. ``mass_per_length``, ``masses[0].mass``
+        or ``distribution.flap_stiffness[1]``.
     entry : str
-        The parameter of :mod:`symrotor.parameters` it sets.
+        The entry of ``p`` it sets (:func:`symrotor.parameters.parameter_names`).
     unit : str
         Its unit in the file.
     zero_scale : float
         The scale of a variable whose initial value is zero, in the field's unit.
     property_name : str
         The attribute of :class:`symrotor.rotordata.BladeProperties` (SI, rad for angles).
+    index : int or None
+        The entry of that attribute, for the concentrated masses and the distributions.
     in_degrees : bool
         Whether the file gives it in degrees (the property is in rad).
     """
 
+    name: str
     entry: str
     unit: str
     zero_scale: float
     property_name: str
+    index: int | None = None
     in_degrees: bool = False
 
     def per_unit(self, rotor: RotorData) -> float:
         """The parameter entry per unit of the field (the field is linear in it)."""
         m_ref = rotor.base_blade.mass_per_length
         stiff = m_ref * rotor.omega**2 * rotor.radius**4
+        group = self.entry.split("[")[0]
         return {"mass": 1.0 / m_ref, "flap_stiffness": 1.0 / stiff, "lag_stiffness": 1.0 / stiff,
-                "torsion_stiffness": 1.0 / stiff, "pitch_offset": math.pi / 180.0 if self.in_degrees else 1.0,
-                "lift_slope": 1.0, "cd0": 1.0}[self.entry]
+                "torsion_stiffness": 1.0 / stiff, "pitch_offset": math.pi / 180.0, "lift_slope": 1.0, "cd0": 1.0,
+                "cm0": 1.0, "point_mass": 1.0 / (m_ref * rotor.radius), "point_offset": 1.0 / rotor.radius,
+                }.get(group, 1.0)  # distribution factors enter as they are
+
+    def value(self, blade: BladeProperties) -> float:
+        """The field's value on ``blade``, in its unit."""
+        value = getattr(blade, self.property_name)
+        value = value if self.index is None else value[self.index]
+        return math.degrees(value) if self.in_degrees else float(value)
+
+    def set(self, blade: BladeProperties, value: float) -> BladeProperties:
+        """``blade`` with the field set to ``value`` (its unit)."""
+        value = math.radians(value) if self.in_degrees else float(value)
+        if self.index is not None:
+            entries = list(getattr(blade, self.property_name))
+            entries[self.index] = value
+            value = tuple(entries)
+        return dataclasses.replace(blade, **{self.property_name: value})
 
 
-DESIGN_FIELDS: dict[str, DesignField] = {
-    "mass_per_length": DesignField("mass", "kg/m", 1.0, "mass_per_length"),
-    "flap_stiffness": DesignField("flap_stiffness", "N m^2", 1e4, "flap_stiffness"),
-    "lag_stiffness": DesignField("lag_stiffness", "N m^2", 1e4, "lag_stiffness"),
-    "torsion_stiffness": DesignField("torsion_stiffness", "N m^2", 1e3, "torsion_stiffness"),
-    "pitch_offset_deg": DesignField("pitch_offset", "deg", 1.0, "pitch_offset", in_degrees=True),
-    "lift_slope": DesignField("lift_slope", "1/rad", 1.0, "lift_slope"),
+#: Scalar blade fields a design may vary: ``(entry of p, unit, scale of a zero start)``.
+SCALAR_FIELDS = {
+    "mass_per_length": ("mass", "kg/m", 1.0),
+    "flap_stiffness": ("flap_stiffness", "N m^2", 1e4),
+    "lag_stiffness": ("lag_stiffness", "N m^2", 1e4),
+    "torsion_stiffness": ("torsion_stiffness", "N m^2", 1e3),
+    "pitch_offset_deg": ("pitch_offset", "deg", 1.0),
+    "lift_slope": ("lift_slope", "1/rad", 1.0),
+    "tab_cm0": ("cm0", "", 0.01),
 }
+#: Concentrated masses (``masses[k].mass``, kg; ``masses[k].offset``, m toward the leading edge).
+MASS_FIELDS = {"mass": ("point_mass", "kg", 0.1), "offset": ("point_offset", "m", 0.01)}
+#: Distribution factors at the nodes (``distribution.<field>[k]``).
+FACTOR_FIELDS = ("mass_per_length", "flap_stiffness", "lag_stiffness", "torsion_stiffness")
+#: What a design file may name, in words (for messages).
+FIELD_FORMS = (tuple(SCALAR_FIELDS) + ("masses[k].mass", "masses[k].offset")
+               + tuple(f"distribution.{f}[k]" for f in FACTOR_FIELDS))
+_INDEXED = re.compile(r"^masses\[(\d+)\]\.(mass|offset)$|^distribution\.(\w+)\[(\d+)\]$")
+
+
+def design_field(source: str, where: str, name, rotor: RotorData) -> DesignField:
+    """The :class:`DesignField` a design file's ``field`` names, checked against the rotor.
+
+    Raises
+    ------
+    InputError
+        For a field the model does not have (e.g. a mass station or a node beyond the rotor's).
+    """
+    if isinstance(name, str) and name in SCALAR_FIELDS:
+        entry, unit, zero = SCALAR_FIELDS[name]
+        prop = "pitch_offset" if name == "pitch_offset_deg" else name
+        return DesignField(name, entry, unit, zero, prop, in_degrees=name == "pitch_offset_deg")
+    match = _INDEXED.match(name) if isinstance(name, str) else None
+    if match is None:
+        raise InputError(source, where, f"unknown design field {name!r}; allowed: {', '.join(FIELD_FORMS)}")
+    disc = rotor.discretisation
+    if match.group(1) is not None:
+        k, part = int(match.group(1)), match.group(2)
+        if k >= len(disc.point_masses):
+            raise InputError(source, where, f"the rotor has {len(disc.point_masses)} [[masses]] stations, so "
+                                            f"masses[k] needs k in [0, {len(disc.point_masses) - 1}]"
+                             if disc.point_masses else "the rotor has no [[masses]] stations")
+        group, unit, zero = MASS_FIELDS[part]
+        return DesignField(name, f"{group}[{k}]", unit, zero, group, k)
+    field, k = match.group(3), int(match.group(4))
+    if field not in FACTOR_FIELDS:
+        raise InputError(source, where, f"unknown distribution field {field!r}; allowed: {', '.join(FACTOR_FIELDS)}")
+    if k >= disc.n_nodes:
+        raise InputError(source, where, f"the rotor's [distribution] has {disc.n_nodes} nodes, so the index must be "
+                                        f"in [0, {disc.n_nodes - 1}]" if disc.n_nodes else
+                         "the rotor has no [distribution] table")
+    group = "mass_factors" if field == "mass_per_length" else f"{field}_factors"
+    return DesignField(name, f"{group}[{k}]", "", 0.1, group, k)
+
 
 VARIABLE_KEYS = {
-    "field": Field(str, "", choices=tuple(DESIGN_FIELDS)),
     "lower": Field(float),
     "upper": Field(float),
 }
@@ -95,7 +166,7 @@ class DesignVariable:
     Attributes
     ----------
     field : str
-        Its name in the rotor file (:data:`DESIGN_FIELDS`).
+        Its name in the design file (:func:`design_field`).
     blades : tuple of int
         The blades (0-based) it sets.
     initial, lower, upper : float
@@ -110,6 +181,7 @@ class DesignVariable:
     lower: float
     upper: float
     scale: float
+    ref: DesignField | None = None
 
     @property
     def name(self) -> str:
@@ -117,10 +189,6 @@ class DesignVariable:
         return self.field if len(self.blades) != 1 else f"{self.field}[blade {self.blades[0] + 1}]"
 
 
-def _initial_value(rotor: RotorData, field: str, blade: int) -> float:
-    spec = DESIGN_FIELDS[field]
-    value = getattr(rotor.blades[blade], spec.property_name)
-    return math.degrees(value) if spec.in_degrees else value
 
 
 class DesignSpace:
@@ -170,11 +238,11 @@ class DesignSpace:
 
     def sensitivity(self, b: int) -> np.ndarray:
         """``S_b = dp_b/dd`` (n_p, n_d): constant, the design is affine."""
-        out = np.zeros((len(PARAMETER_NAMES), self.size))
+        names = parameter_names(self.rotor.discretisation)
+        out = np.zeros((len(names), self.size))
         for j, var in enumerate(self.variables):
             if b in var.blades:
-                spec = DESIGN_FIELDS[var.field]
-                out[PARAMETER_NAMES.index(spec.entry), j] = spec.per_unit(self.rotor) * var.scale
+                out[names.index(var.ref.entry), j] = var.ref.per_unit(self.rotor) * var.scale
         return out
 
     def parameters(self, b: int, d):
@@ -190,13 +258,13 @@ class DesignSpace:
         keys = [key(b) for b in range(self.rotor.n_blades)]
         return [keys.index(k) for k in keys]
 
-    def blade_fields(self, d: np.ndarray) -> list[dict]:
-        """Per blade, the fields the design sets, in the file's units, at ``d``."""
-        out = [dict() for _ in range(self.rotor.n_blades)]
+    def blades_at(self, d: np.ndarray) -> list[BladeProperties]:
+        """Every blade's properties at the design ``d``."""
+        blades = list(self.rotor.blades)
         for var, x in zip(self.variables, np.asarray(d).ravel()):
             for b in var.blades:
-                out[b][var.field] = float(var.scale * x)
-        return out
+                blades[b] = var.ref.set(blades[b], float(var.scale * x))
+        return blades
 
 
 def _blades(source: str, where: str, value, n_blades: int) -> tuple:
@@ -220,14 +288,17 @@ def parse_variables(source: str, tables: list, rotor: RotorData, prefix: str = "
         where = f"{prefix}[{k}]"
         raw = dict(table)
         blades_value = raw.pop("blades", "all")
+        if "field" not in raw:
+            raise InputError(source, f"{where}.field", f"missing; allowed: {', '.join(FIELD_FORMS)}")
+        ref = design_field(source, f"{where}.field", raw.pop("field"), rotor)
         values = check_table(source, where, raw, VARIABLE_KEYS)
         blades = _blades(source, f"{where}.blades", blades_value, rotor.n_blades)
-        field, lo, hi = values["field"], values["lower"], values["upper"]
+        field, lo, hi = ref.name, values["lower"], values["upper"]
         if not lo < hi:
             raise InputError(source, f"{where}.upper", f"must be above lower = {lo:g} (got {hi:g})")
         groups = [blades] if blades_value == "all" else [(b,) for b in blades]
         for group in groups:
-            inits = {_initial_value(rotor, field, b) for b in group}
+            inits = {ref.value(rotor.blades[b]) for b in group}
             if len(inits) > 1:
                 raise InputError(source, f"{where}.blades",
                                  f"the blades differ in {field} ({', '.join(f'{v:g}' for v in sorted(inits))}): "
@@ -235,10 +306,9 @@ def parse_variables(source: str, tables: list, rotor: RotorData, prefix: str = "
             init = inits.pop()
             if not lo <= init <= hi:
                 raise InputError(source, f"{where}.lower",
-                                 f"the bounds [{lo:g}, {hi:g}] {DESIGN_FIELDS[field].unit} exclude the initial "
-                                 f"design {init:g}")
-            scale = abs(init) if init != 0 else DESIGN_FIELDS[field].zero_scale
-            out.append(DesignVariable(field, group, init, lo, hi, scale))
+                                 f"the bounds [{lo:g}, {hi:g}] {ref.unit} exclude the initial design {init:g}")
+            scale = abs(init) if init != 0 else ref.zero_scale
+            out.append(DesignVariable(field, group, init, lo, hi, scale, ref))
     if not out:
         raise InputError(source, prefix, "no design variables")
     return out
@@ -249,18 +319,35 @@ def relative_variables(rotor: RotorData, changes: dict[str, float], blades: str 
     e.g. ``{"mass_per_length": 0.05}`` for +-5 %."""
     tables = []
     for field, change in changes.items():
-        init = _initial_value(rotor, field, 0)
-        span = abs(init) * change if init else DESIGN_FIELDS[field].zero_scale * change
+        init = design_field("design", field, field, rotor).value(rotor.blades[0])
+        span = abs(init) * change if init else design_field("design", field, field, rotor).zero_scale * change
         tables.append({"field": field, "blades": blades, "lower": init - span, "upper": init + span})
     return parse_variables("design", tables, rotor)
 
 
 def blade_mass(rotor: RotorData, p) -> tuple:
-    """Mass (kg) of a blade's flexible part and its first moment about the shaft (kg m): the
-    centrifugal load ``Omega^2`` times it is what the hub carries. ``p`` NumPy or CasADi."""
-    m = p[PARAMETER_NAMES.index("mass")] * rotor.base_blade.mass_per_length
-    r, e = rotor.radius, rotor.root_offset
-    return m * (r - e), m * (r**2 - e**2) / 2
+    """Mass (kg) of a blade's flexible part and its first moment about the shaft (kg m), the
+    distribution and the concentrated masses included: ``Omega^2`` times the moment is the
+    centrifugal load the hub carries. ``p`` NumPy or CasADi (the result is linear in it)."""
+    disc, r = rotor.discretisation, rotor.radius
+    par = unpack(p, disc)
+    m_ref = rotor.base_blade.mass_per_length
+    # The quadrature's segments end on the distribution's nodes: exact for m and m r.
+    x, w, _ = disc.quadrature()
+    if disc.n_nodes:
+        hats = disc.hat_functions(x)
+        shares = [float(np.sum(w * hats[:, k])) for k in range(disc.n_nodes)]
+        arms = [float(np.sum(w * hats[:, k] * (disc.root_offset + x))) for k in range(disc.n_nodes)]
+        factor = sum(f * s for f, s in zip(par["mass_factors"], shares))
+        arm = sum(f * s for f, s in zip(par["mass_factors"], arms))
+    else:
+        factor, arm = float(np.sum(w)), float(np.sum(w * (disc.root_offset + x)))
+    mass = par["mass"] * m_ref * r * factor
+    moment = par["mass"] * m_ref * r**2 * arm
+    for k, station in enumerate(disc.point_masses):
+        mass = mass + par["point_mass"][k] * m_ref * r
+        moment = moment + par["point_mass"][k] * m_ref * r * station * r
+    return mass, moment
 
 
 #: The ``[design]`` table's scalar keys; ``variables`` is its array of tables.
@@ -341,13 +428,29 @@ def load_design(case_path: str | Path, case, points: tuple) -> tuple[DesignSpace
 
 
 def _blade_table(blade: BladeProperties) -> dict:
-    """A rotor file's ``[blade]`` table of a resolved blade (stiffnesses in N m^2, not frequencies)."""
+    """A rotor file's ``[blade]`` (or override) fields of a resolved blade: stiffnesses in
+    N m^2, not frequencies; the tab's moment coefficient."""
     out = {"chord": blade.chord, "mass_per_length": blade.mass_per_length, "flap_stiffness": blade.flap_stiffness,
            "lag_stiffness": blade.lag_stiffness, "torsion_stiffness": blade.torsion_stiffness, "km": blade.km,
            "km1": blade.km1, "lift_slope": blade.lift_slope, "cd0": blade.cd0,
-           "structural_coupling": blade.structural_coupling}
+           "structural_coupling": blade.structural_coupling, "tab_cm0": blade.tab_cm0}
     if blade.pitch_offset:
         out["pitch_offset_deg"] = math.degrees(blade.pitch_offset)
+    return out
+
+
+def _factors(blade: BladeProperties) -> dict:
+    return {f: list(getattr(blade, "mass_factors" if f == "mass_per_length" else f"{f}_factors"))
+            for f in FACTOR_FIELDS}
+
+
+def _override_table(blade: BladeProperties, index: int, disc) -> dict:
+    """An ``[[overrides]]`` entry that sets every property of ``blade``."""
+    out = {"blade": index + 1, **_blade_table(blade)}
+    if disc.point_masses:
+        out["masses"], out["mass_offsets"] = list(blade.point_mass), list(blade.point_offset)
+    if disc.n_nodes:
+        out["distribution"] = _factors(blade)
     return out
 
 
@@ -366,13 +469,21 @@ def designed_files(case_path: str | Path, space: DesignSpace, d: np.ndarray, out
     rotor_path = case_path.parent / raw_case["rotor"]
     raw_rotor = load_toml(rotor_path)
     rotor = space.rotor
-    blades = [replace_blade(rotor.blades[b], space.blade_fields(d)[b]) for b in range(rotor.n_blades)]
-    rotor_wide = {v.field: float(v.scale * x) for v, x in zip(space.variables, np.asarray(d).ravel())
-                  if len(v.blades) == rotor.n_blades}
-    base = replace_blade(rotor.base_blade, rotor_wide)
+    blades = space.blades_at(d)
+    base = rotor.base_blade
+    for var, x in zip(space.variables, np.asarray(d).ravel()):
+        if len(var.blades) == rotor.n_blades:
+            base = var.ref.set(base, float(var.scale * x))
     raw_rotor = {k: v for k, v in raw_rotor.items() if k not in ("reference", "overrides")}
-    raw_rotor["blade"] = _blade_table(base)
-    overrides = [{"blade": b + 1, **_blade_table(blades[b])} for b in range(rotor.n_blades) if blades[b] != base]
+    disc = rotor.discretisation
+    structure = {k: raw_rotor["blade"][k] for k in ("tab_start", "tab_end") if k in raw_rotor["blade"]}
+    raw_rotor["blade"] = {**_blade_table(base), **structure}
+    if disc.point_masses:
+        raw_rotor["masses"] = [{"station": r, "mass": m, "offset": o}
+                               for r, m, o in zip(disc.point_masses, base.point_mass, base.point_offset)]
+    if disc.n_nodes:
+        raw_rotor["distribution"] = {"stations": list(disc.distribution_stations), **_factors(base)}
+    overrides = [_override_table(blades[b], b, disc) for b in range(rotor.n_blades) if blades[b] != base]
     if overrides:
         raw_rotor["overrides"] = overrides
     new_case = {k: v for k, v in raw_case.items() if k not in ("overrides", "design")}
@@ -383,10 +494,3 @@ def designed_files(case_path: str | Path, space: DesignSpace, d: np.ndarray, out
     return {"rotor.toml": toml_text(raw_rotor, header), "case.toml": toml_text(new_case, header)}
 
 
-def replace_blade(blade: BladeProperties, values: dict) -> BladeProperties:
-    """``blade`` with design fields (in the file's units) set."""
-    changes = {}
-    for field, value in values.items():
-        spec = DESIGN_FIELDS[field]
-        changes[spec.property_name] = math.radians(value) if spec.in_degrees else value
-    return dataclasses.replace(blade, **changes)

@@ -95,7 +95,7 @@ def test_restoring_the_odd_blades_lift_slope_removes_the_one_per_rev():
 
 def test_design_input_errors_name_the_field():
     case = _case()
-    with pytest.raises(InputError, match=r"design.variables\[0\].field.*one of"):
+    with pytest.raises(InputError, match=r"design.variables\[0\].field.*unknown design field .wing_span.; allowed"):
         parse_variables("f.toml", [{"field": "wing_span", "lower": 0.0, "upper": 1.0}], case.rotor)
     with pytest.raises(InputError, match=r"exclude the initial design 5.9"):
         parse_variables("f.toml", [{"field": "mass_per_length", "lower": 6.0, "upper": 7.0}], case.rotor)
@@ -107,7 +107,7 @@ def test_design_input_errors_name_the_field():
 
 def test_written_design_reads_back_as_the_designed_blades(models_dir, tmp_path):
     from symrotor.cases import load_case
-    from symrotor.design import designed_files, replace_blade
+    from symrotor.design import designed_files
 
     path = models_dir / "cases" / "rotor4_asym_mu015.toml"
     case = load_case(path)
@@ -118,10 +118,10 @@ def test_written_design_reads_back_as_the_designed_blades(models_dir, tmp_path):
     for name, text in designed_files(path, space, d, tmp_path).items():
         (tmp_path / name).write_text(text)
     new = load_case(tmp_path / "case.toml")
-    fields = space.blade_fields(d)
-    for b in range(4):
-        # TOML keeps Python's shortest round-trip repr of every float: equal, not close.
-        assert new.rotor.blades[b] == replace_blade(case.rotor.blades[b], fields[b])
+    # TOML keeps Python's shortest round-trip repr of every float: equal, not close.
+    assert list(new.rotor.blades) == space.blades_at(d)
     assert new.rotor.blades[0].lift_slope == pytest.approx(1.025 * A)  # the case's own override kept
     assert math.degrees(new.rotor.blades[2].pitch_offset) == pytest.approx(0.4)
     assert new.fuselage == case.fuselage and new.mu == case.mu and new.trim == case.trim
+    with pytest.raises(InputError, match=r"no \[\[masses\]\] stations"):
+        parse_variables("f.toml", [{"field": "masses[0].mass", "lower": 0.0, "upper": 1.0}], case.rotor)
