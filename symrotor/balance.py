@@ -143,6 +143,8 @@ class BalanceResult:
         prediction with every adjustment, and the nonlinear trim of the adjusted rotor.
     by_kind : dict
         Per adjustment kind alone: ``{"adjustment": [...], "after": [[...]]}`` (confirmed).
+    space : DesignSpace
+        The adjustments as design variables, and ``d`` the balanced rotor's design vector.
     """
 
     conditions: list
@@ -152,6 +154,8 @@ class BalanceResult:
     predicted: list
     after: list
     by_kind: dict
+    space: DesignSpace
+    d: np.ndarray
 
     def removed(self, after: list) -> list[float]:
         """Per condition, the share of the r.m.s. 1/rev acceleration removed (1 = all)."""
@@ -230,7 +234,7 @@ def balance(case: Case, spec: TrimSpec, mus: list[float], kinds: list[str], tran
     adjustments = {kind: (u[k * n:(k + 1) * n] * scale[k * n:(k + 1) * n]).tolist() for k, kind in enumerate(kinds)}
     return BalanceResult([f"mu {m:g}" for m in mus], [f"{p}.{d}" for p in points for d in directions], adjustments,
                          [a.tolist() for a in a0], [a.tolist() for a in predicted], [a.tolist() for a in after],
-                         by_kind)
+                         by_kind, space, d0 + u)
 
 
 @dataclass(frozen=True)

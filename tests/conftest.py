@@ -168,21 +168,10 @@ def rigid_body_accelerance(model, mass, outputs, inputs):
 
 
 def write_toml(path, raw: dict) -> None:
-    """Write tables of scalars (and lists of scalars) as a TOML file."""
-    import json
+    """Write a rotor or case file (tables, arrays of tables, inline tables) as TOML."""
+    from symrotor.tomlout import toml_text
 
-    def value(v):
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, (list, tuple)):
-            return "[" + ", ".join(value(x) for x in v) + "]"
-        return json.dumps(v) if isinstance(v, str) else repr(float(v)) if isinstance(v, float) else str(v)
-
-    lines = [f"{k} = {value(v)}" for k, v in raw.items() if not isinstance(v, dict)]
-    for table, entries in raw.items():
-        if isinstance(entries, dict):
-            lines += [f"[{table}]"] + [f"{k} = {value(v)}" for k, v in entries.items()]
-    Path(path).write_text("\n".join(lines) + "\n")
+    Path(path).write_text(toml_text(raw))
 
 
 @pytest.fixture

@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from symrotor.cases import load_case
@@ -222,7 +223,41 @@ def _sweep(tmp_path):
     return [sweep, "--out", tmp_path / "sweep", "--no-compiled"], check
 
 
-IN_PROCESS = {"sweep": _sweep, "modes": _modes, "response": _response, "trim": _trim, "stability": _stability,
+#: The paper's dissimilar rotor at mu = 0.1 on the small model, trimmed to a thrust and zero hub moments.
+ODD_BLADE_CASE = {"flight": {"mu": 0.1, "shaft_angle_deg": 3.0},
+                  "controls": {"theta0_deg": 9.0, "theta1c_deg": 0.5, "theta1s_deg": -3.0},
+                  "inflow": {"model": "momentum"}, "solver": {"harmonics": 9},
+                  "trim": {"thrust": "thrust", "thrust_N": 20000.0, "attitude": "zero_hub_moments"},
+                  "overrides": [{"blade": 1, "scale": {"lift_slope": 1.025}}]}
+
+
+def _optimize(tmp_path):
+    design = {"objective": "hub", "harmonic": 1, "frequency_margin": 0.0, "root_load_factor": 100.0,
+              "variables": [{"field": "lift_slope", "blades": [1], "lower": 6.0, "upper": 6.6}]}
+    _, case = _small_case(tmp_path, **ODD_BLADE_CASE, design=design)
+
+    def check(out):
+        # The known optimum: the odd blade's lift slope back to the others' 2 pi, and no 1/rev left.
+        assert out["success"] and out["final"]["values"]["lift_slope[blade 1]"] == pytest.approx(2 * math.pi, rel=1e-6)
+        assert out["objective_ratio"] < 1e-9
+        again = load_case(out["files"]["case.toml"])
+        assert [b.lift_slope for b in again.rotor.blades] == pytest.approx([2 * math.pi] * 4, rel=1e-6)
+    return [case, "--no-compiled", "--out", tmp_path / "design"], check
+
+
+def _balance(tmp_path):
+    _, case = _small_case(tmp_path, **ODD_BLADE_CASE)
+
+    def check(out):
+        # Exact influence coefficients: the linear prediction is what the adjusted rotor's trim gives.
+        before, predicted, after = (np.array([[v["amplitude_ms2"] for v in c] for c in out[k]])
+                                    for k in ("before", "predicted", "after"))
+        assert np.max(np.abs(after - predicted)) < 0.01 * np.max(before)
+        assert out["removed"][0] > 0.2 and out["adjustments"]["pitch"][0] < 0  # the lifting blade is pitched down
+    return [case, "--no-compiled", "--fuselage", MODELS / "fuselage_truss_placed.toml"], check
+
+
+IN_PROCESS = {"optimize": _optimize, "balance": _balance, "sweep": _sweep, "modes": _modes, "response": _response, "trim": _trim, "stability": _stability,
               "simulate": _simulate, "fuselage": _fuselage, "vibration": _vibration, "paper": _paper}
 
 

@@ -41,8 +41,10 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
+import symrotor.cli.balance as cli_balance
 import symrotor.cli.fuselage as cli_fuselage
 import symrotor.cli.modes as cli_modes
+import symrotor.cli.optimize as cli_optimize
 import symrotor.cli.response as cli_response
 import symrotor.cli.simulate as cli_simulate
 import symrotor.cli.stability as cli_stability
@@ -562,7 +564,9 @@ def _command_args(work, command: str) -> list:
             "simulate": ["simulate", case, "--out", out / "march"],
             "vibration": ["vibration", case, "--fuselage", work.dir / "fuselage.toml"],
             "paper": ["paper", "--out", out / "paper"],
-            "sweep": ["sweep", work.dir / "sweep.toml", "--out", out / "sweep"]}[command]
+            "sweep": ["sweep", work.dir / "sweep.toml", "--out", out / "sweep"],
+            "optimize": ["optimize", case, "--fuselage", work.dir / "fuselage.toml", "--out", out / "design"],
+            "balance": ["balance", case, "--fuselage", work.dir / "fuselage.toml", "--out", out / "balance"]}[command]
 
 
 def _bad_texts(spec: Field) -> list[str]:
@@ -668,8 +672,11 @@ def test_every_output_option_refuses_a_path_it_cannot_write_before_any_work(work
     rotor, case, fus = work.dir / "rotor.toml", work.dir / "case.toml", work.dir / "fuselage.toml"
     options = [(["modes", rotor], "--plot", "file", ".png"), (["fuselage", fus], "--plot", "file", ".png"),
                (["fuselage", fus], "--export-bdf", "file", ".bdf"), (["trim", case], "--save", "file", ".json"),
-               (["simulate", case], "--out", "directory", ""), (["sweep", work.dir / "sweep.toml"], "--out", "directory", "")]
-    declared = {(m.NAME, "--" + dest.replace("_", "-")) for m in (cli_modes, cli_trim, cli_fuselage, cli_simulate, cli_sweep)
+               (["simulate", case], "--out", "directory", ""), (["sweep", work.dir / "sweep.toml"], "--out", "directory", ""),
+               (["optimize", case, "--fuselage", fus], "--out", "directory", ""),
+               (["balance", case, "--fuselage", fus], "--out", "directory", "")]
+    declared = {(m.NAME, "--" + dest.replace("_", "-"))
+                for m in (cli_modes, cli_trim, cli_fuselage, cli_simulate, cli_sweep, cli_optimize, cli_balance)
                 for dest in m.OUTPUTS}
     assert declared == {(args[0], opt) for args, opt, _, _ in options}  # every output option of every command
     fixtures = _output_fixtures(work)

@@ -1,0 +1,189 @@
+"""``symrotor balance CASE.toml``: per-blade adjustments against the 1/rev cabin vibration, and
+which blade is off (``--identify MEASURED.toml``)."""
+
+from __future__ import annotations
+
+import json
+import math
+import tomllib
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from ..balance import ADJUSTMENTS, balance, identify
+from ..cabin_vibration import DEFAULT_POINTS, airframe
+from ..cases import FLIGHT_FIELDS, load_case
+from ..conventions import G0
+from ..design import designed_files
+from ..errors import InputError
+from ..io import Output, write_file_set
+from ..tomlout import toml_text
+from ..validation import Field, check_table, check_tables, check_value, load_toml
+from ..vibration import DIRECTIONS
+from .harness import JsonResult, Progress, case_argument, compiled_option, option
+
+NAME = "balance"
+HELP = "track and balance: pitch-link, tab and weight adjustments per blade against the 1/rev cabin vibration"
+
+OUTPUTS = {"out": Output("directory", members=None)}
+MEASUREMENT_FIELDS = {"mu": FLIGHT_FIELDS["mu"], "point": Field(str), "direction": Field(str, "", choices=DIRECTIONS),
+                      "amplitude_ms2": Field(float, "m/s^2", 0.0, 1e3), "phase_deg": Field(float, "deg", -360.0, 360.0)}
+
+
+def _names(text: str) -> list[str]:
+    return [t.strip() for t in text.split(",") if t.strip()]
+
+
+def _mus(text: str) -> list[float]:
+    out = []
+    for item in _names(text):
+        try:
+            value = float(item)
+        except ValueError:
+            raise InputError("argument", "--conditions", f"{item!r} is not an advance ratio") from None
+        out.append(check_value("argument", "--conditions", value, FLIGHT_FIELDS["mu"]))
+    if not out or len(set(out)) != len(out):
+        raise InputError("argument", "--conditions", "give distinct advance ratios, comma separated")
+    return out
+
+
+def add_arguments(p) -> None:
+    compiled_option(p)
+    case_argument(p, "case file (TOML) with a [trim] table: the rotor as it is")
+    p.add_argument("--adjust", default="pitch",
+                   help=f"adjustments, comma separated, from {', '.join(ADJUSTMENTS)} (default pitch)")
+    p.add_argument("--conditions", default=None,
+                   help="advance ratios balanced together, comma separated (default the case's)")
+    p.add_argument("--points", default=",".join(DEFAULT_POINTS), help="seats (fuselage points), comma separated")
+    p.add_argument("--directions", default="z", help="directions at the seats, comma separated (default z)")
+    p.add_argument("--fuselage", default=None, help="fuselage file (default the one the case names)")
+    p.add_argument("--refine", type=option(Field(int, "", 0, 20)), default=0,
+                   help="Gauss-Newton steps after the influence-coefficient step (default 0)")
+    p.add_argument("--identify", default=None, metavar="MEASURED.toml",
+                   help="instead: which blade is off, from measured 1/rev accelerations ([[measurement]] tables)")
+    p.add_argument("--out", default=None, help="directory for the adjusted rotor.toml, a case per condition, result.json")
+
+
+def _complex_list(values) -> list[dict]:
+    return [{"amplitude_ms2": abs(v), "amplitude_g": abs(v) / G0, "phase_deg": math.degrees(np.angle(v))}
+            for v in np.asarray(values).ravel()]
+
+
+@dataclass(frozen=True)
+class BalanceOutput(JsonResult):
+    """The result of ``symrotor balance`` (keys in ``docs/cli.md``)."""
+
+    case: str
+    conditions: list
+    outputs: list
+    adjustments: dict
+    before: list
+    predicted: list
+    after: list
+    removed: list
+    by_kind: dict
+    files: dict
+
+
+@dataclass(frozen=True)
+class IdentifyOutput(JsonResult):
+    """The result of ``symrotor balance --identify``."""
+
+    case: str
+    measured: str
+    conditions: list
+    hypotheses: list
+
+
+def _measurements(path: str, points: list[str], directions: list[str]) -> tuple[list, list]:
+    """Advance ratios and, per ratio, the complex accelerations in the order points x directions."""
+    rows = check_tables(path, "measurement", load_toml(path).get("measurement", []))
+    if not rows:
+        raise InputError(path, "measurement", "missing: give [[measurement]] tables")
+    data = {}
+    for k, row in enumerate(rows):
+        v = check_table(path, f"measurement[{k}]", row, MEASUREMENT_FIELDS)
+        key = (v["mu"], v["point"], v["direction"])
+        if key in data:
+            raise InputError(path, f"measurement[{k}]", "a second measurement of the same mu, point and direction")
+        data[key] = v["amplitude_ms2"] * np.exp(1j * math.radians(v["phase_deg"]))
+    mus = sorted({k[0] for k in data})
+    out = []
+    for mu in mus:
+        row = []
+        for pt in points:
+            for d in directions:
+                if (mu, pt, d) not in data:
+                    raise InputError(path, "measurement", f"no measurement at mu = {mu:g}, {pt}, {d}")
+                row.append(data[(mu, pt, d)])
+        out.append(np.array(row))
+    return mus, out
+
+
+def run(args, progress: Progress):
+    case = load_case(args.case)
+    if case.trim is None:
+        raise InputError(args.case, "trim", "missing table: the rotor is balanced with the case's trim held")
+    points, directions = _names(args.points), _names(args.directions)
+    for d in directions:
+        if d not in DIRECTIONS:
+            raise InputError("argument", "--directions", f"unknown direction {d!r}; allowed: x, y, z")
+    transfer = airframe(args.fuselage, case, points).transfer
+    if args.identify:
+        mus, measured = _measurements(args.identify, points, directions)
+        hyps = identify(case, case.trim, mus, measured, transfer, tuple(points), tuple(directions), progress=progress)
+        return IdentifyOutput(args.case, args.identify, [f"mu {m:g}" for m in mus],
+                              [{"blade": h.blade, "kind": h.kind, "value": h.value, "nominal": h.nominal,
+                                "error": h.error, "residual": h.residual, "nonlinear_fit": h.iterations > 0}
+                               for h in hyps])
+    kinds = _names(args.adjust)
+    if not kinds or any(k not in ADJUSTMENTS for k in kinds) or len(set(kinds)) != len(kinds):
+        raise InputError("argument", "--adjust", f"give distinct adjustments from {', '.join(ADJUSTMENTS)}")
+    mus = _mus(args.conditions) if args.conditions else [case.mu]
+    res = balance(case, case.trim, mus, kinds, transfer, tuple(points), tuple(directions), args.refine,
+                  progress=progress)
+    out = BalanceOutput(args.case, res.conditions, res.outputs, res.adjustments,
+                        [_complex_list(v) for v in res.before], [_complex_list(v) for v in res.predicted],
+                        [_complex_list(v) for v in res.after], res.removed(res.after),
+                        {k: {"adjustment": v["adjustment"], "removed": res.removed(v["after"])}
+                         for k, v in res.by_kind.items()}, {})
+    if args.out:
+        out = replace(out, files=_write(args, res, mus, out))
+    return out
+
+
+def _write(args, res, mus: list[float], out: BalanceOutput) -> dict:
+    texts = designed_files(args.case, res.space, res.d, Path(args.out).resolve())
+    case_raw = tomllib.loads(texts.pop("case.toml"))
+    writers = {"rotor.toml": texts["rotor.toml"]}
+    for mu in mus:
+        one = dict(case_raw, flight=dict(case_raw["flight"], mu=mu))
+        writers[f"case_mu{mu:g}.toml"] = toml_text(one, f"Written by symrotor balance from {args.case}: the adjusted "
+                                                         f"rotor at mu = {mu:g}.")
+    writers["result.json"] = json.dumps(out.to_json(), indent=1) + "\n"
+    return write_file_set(args.out, {n: (lambda t: lambda path: path.write_text(t, encoding="utf-8"))(t)
+                                     for n, t in writers.items()}, {"command": "balance", "case": args.case})
+
+
+def show(out) -> None:
+    if isinstance(out, IdentifyOutput):
+        print(f"{out.case}: 1/rev measurements of {out.measured} at {', '.join(out.conditions)}")
+        for h in out.hypotheses[:6]:
+            unit = "deg" if h["kind"] == "pitch" else "(relative)"
+            print(f"  blade {h['blade']} {h['kind']:10s} error {h['error']:+.5g} {unit}  residual {h['residual']:.2e}"
+                  + ("" if h["nonlinear_fit"] else "  (linear fit)"))
+        return
+    print(f"{out.case}: balanced at {', '.join(out.conditions)} on {', '.join(out.outputs)}")
+    for kind, values in out.adjustments.items():
+        unit = {"pitch": "deg", "tab": "cm0", "weight": "kg"}[kind]
+        print(f"  {kind:6s} " + "  ".join(f"blade {b + 1} {v:+.4f}" for b, v in enumerate(values)) + f" {unit}")
+    for c, cond in enumerate(out.conditions):
+        before = ", ".join(f"{v['amplitude_g']:.4f}" for v in out.before[c])
+        after = ", ".join(f"{v['amplitude_g']:.4f}" for v in out.after[c])
+        print(f"  {cond}: 1/rev {before} g -> {after} g ({100 * out.removed[c]:.0f} % removed)")
+    if len(out.by_kind) > 1:
+        for kind, v in out.by_kind.items():
+            print(f"  {kind} alone removes " + ", ".join(f"{100 * r:.0f} %" for r in v["removed"]))
+    for name, path in out.files.items():
+        print(f"wrote {path}")
