@@ -341,8 +341,12 @@ class TrimProblem:
         dmat = differentiation_matrix(h)
         pitch = ca.vertcat(*swashplate_pitch(ctrl[0], ctrl[1], ctrl[2], psi_row))
         flight = ca.repmat(ca.vertcat(*steady_flight(mu, lam)), 1, u.n_samples)
-        names = PERIODIC_FUNCTIONS + (("parameter_sensitivity",) if d.shape[0] else ())
-        fast = model.fast(names, self.compiled, self.announce)
+        fast = dict(model.fast(PERIODIC_FUNCTIONS, self.compiled, self.announce))
+        if d.shape[0]:
+            # On CasADi's virtual machine: dR/dp of every entry of p is larger C code than the
+            # trim's own Functions (19 MB, minutes of compiling on a blade with distributions),
+            # and it is evaluated once per IPOPT iteration, not per Newton step.
+            fast.update(model.fast(("parameter_sensitivity",), compiled=False))
         loads_map, sens_map = fast["root_loads"].map(u.n_samples), fast["sensitivities"].map(u.n_samples)
         assemble = _collocation_sensitivities(u.n_dof, h)
         residuals, jac_rows, loads = [], [], []

@@ -22,7 +22,7 @@ def shipped(models_dir):
 
 def test_shipped_cases_load_and_carry_table4(models_dir):
     files = shipped(models_dir)
-    assert len(files) == 12
+    assert len(files) == 14  # the paper's 12 and two design cases on its rotor (docs/optimisation.md)
     for f in files:
         case = load_case(f)
         key = (f.stem.split("_")[0], round(case.mu, 2))
