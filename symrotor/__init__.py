@@ -39,6 +39,8 @@ Fuselage and cabin
 Application
     :mod:`~symrotor.simio` (march files), :mod:`~symrotor.cabin_vibration` (the cabin
     vibration of a case or a march: the drivers of ``symrotor vibration``),
+    :mod:`~symrotor.sweep` (sweep files), :mod:`~symrotor.sweeprun` (running a sweep in
+    local processes, resumable) and :mod:`~symrotor.sweepdask` (on a Dask cluster),
     :mod:`~symrotor.plotting`, :mod:`symrotor.cli`
     (the ``symrotor`` command: a harness and one module per command), :mod:`~symrotor.entry`
     (its entry point: quiet signals while the command line loads).

@@ -86,7 +86,7 @@ def _check_points(model: FuselageModel, points: tuple) -> None:
 
 
 def airframe(fuselage: str | Path | None, case: Case | None, points=DEFAULT_POINTS,
-             damping: float | None = None) -> Airframe:
+             damping: float | None = None, model: FuselageModel | None = None) -> Airframe:
     """The airframe of an analysis: ``fuselage``, else the file ``case`` names.
 
     Parameters
@@ -100,6 +100,8 @@ def airframe(fuselage: str | Path | None, case: Case | None, points=DEFAULT_POIN
     damping : float, optional
         Modal damping ratio (already checked to be in [0, 1)); None for the file's
         ``[modal] damping``, else :data:`DEFAULT_DAMPING`.
+    model : FuselageModel, optional
+        The fuselage already parsed (the file with a sweep's values set) instead of reading it.
 
     Raises
     ------
@@ -112,7 +114,7 @@ def airframe(fuselage: str | Path | None, case: Case | None, points=DEFAULT_POIN
         raise InputError(where, "fuselage", "no fuselage: name one in the case (fuselage = \"...\") or give --fuselage")
     if fuselage is None and not Path(path).is_file():
         raise InputError(case.source, "fuselage", f"fuselage file {path} not found")
-    model = load_fuselage(path)
+    model = load_fuselage(path) if model is None else model
     points = tuple(points)
     _check_points(model, points)
     zeta, source = modal_damping(model, damping, DEFAULT_DAMPING)

@@ -45,9 +45,16 @@ from .rotordata import (AIR_FIELDS, BLADE_FIELDS, FREQUENCY_FIELDS, MODEL_FIELDS
                         SCALE_FIELD)
 from .validation import Field, check_table, check_value, describe, load_toml
 
-__all__ = ["CasePlan", "Sweep", "case_inputs", "load_sweep", "parameter_spec"]
+__all__ = ["CasePlan", "Sweep", "case_inputs", "fuselage_inputs", "fuselage_values", "load_sweep", "parameter_spec"]
 
-RUNS = ("response", "trim")
+RUNS = ("response", "trim", "gust")
+#: The ``[march]`` table of ``run = "gust"``: where the march starts before the gust, how
+#: long it goes on after it, its output spacing.
+MARCH_FIELDS = {
+    "lead_s": Field(float, "s", 0.2, 100.0, required=False, default=1.0),
+    "tail_s": Field(float, "s", 0.0, 100.0, required=False, default=2.0),
+    "dpsi_deg": Field(float, "deg", 0.5, 10.0, required=False, default=2.0),
+}
 TOP_LEVEL_FIELDS = {
     "case": Field(str),
     "run": Field(str, "", choices=RUNS, required=False, default="response"),
@@ -99,7 +106,9 @@ class Sweep:
     case_path : str
         The base case file.
     run : str
-        ``"response"`` or ``"trim"``.
+        ``"response"``, ``"trim"`` or ``"gust"``.
+    march : dict or None
+        The ``[march]`` options of a gust march (:data:`MARCH_FIELDS`).
     vibration : dict or None
         ``{"points": tuple, "fuselage": str or None, "damping": float or None}``.
     parameters : list of str
@@ -116,10 +125,11 @@ class Sweep:
     parameters: list
     cases: list
     base: tuple = ({}, {})
+    march: dict | None = None
 
     def task(self) -> dict:
         """What every case runs (part of each case's hash)."""
-        return {"run": self.run, "vibration": self.vibration}
+        return {"run": self.run, "vibration": self.vibration, **({"march": self.march} if self.march else {})}
 
     def inputs(self, plan: CasePlan) -> tuple[dict, dict]:
         """The case and rotor files' tables of ``plan`` (:func:`case_inputs`)."""
@@ -241,8 +251,15 @@ def _axes(source: str, top: dict, vary: dict, n_blades: int) -> tuple[list, list
     return names, axes
 
 
+#: The prefix of a parameter of the fuselage file (``fuselage.TABLE.KEY``, any depth).
+FUSELAGE = "fuselage"
+
+
 def _spec(source: str, section: str, name: str, n_blades: int) -> Field:
-    """:func:`parameter_spec`, the message naming the parameter as written in the sweep file."""
+    """:func:`parameter_spec`, the message naming the parameter as written in the sweep file.
+    A fuselage parameter is any number here; :func:`_check_fuselage` checks it against the file."""
+    if name.split(".")[0] == FUSELAGE:
+        return Field(float)
     try:
         return parameter_spec(source, name, n_blades)
     except InputError as exc:
@@ -296,11 +313,30 @@ def apply_value(case_raw: dict, rotor_raw: dict, name: str, value) -> None:
 
 
 def case_inputs(case_raw: dict, rotor_raw: dict, values: dict) -> tuple[dict, dict]:
-    """Copies of the parsed case and rotor files with the parameters' values applied."""
+    """Copies of the parsed case and rotor files with the parameters' values applied (those
+    of the fuselage file apart: :func:`fuselage_inputs`)."""
     case_raw, rotor_raw = copy.deepcopy(case_raw), copy.deepcopy(rotor_raw)
     for name, value in values.items():
-        apply_value(case_raw, rotor_raw, name, value)
+        if name.split(".")[0] != FUSELAGE:
+            apply_value(case_raw, rotor_raw, name, value)
     return case_raw, rotor_raw
+
+
+def fuselage_values(values: dict) -> dict:
+    """The parameters of the fuselage file among ``values``, without the ``fuselage.`` prefix."""
+    return {name.split(".", 1)[1]: v for name, v in values.items() if name.split(".")[0] == FUSELAGE}
+
+
+def fuselage_inputs(fuselage_raw: dict, values: dict) -> dict:
+    """A copy of the parsed fuselage file with ``values`` (:func:`fuselage_values`) set."""
+    raw = copy.deepcopy(fuselage_raw)
+    for name, value in values.items():
+        *tables, key = name.split(".")
+        table = raw
+        for t in tables:
+            table = table.setdefault(t, {})
+        table[key] = value
+    return raw
 
 
 def input_key(case_raw: dict, rotor_raw: dict, extra: dict) -> str:
@@ -329,9 +365,20 @@ def _vibration(source: str, sweep_dir: Path, raw) -> dict:
     return {"points": list(points), "fuselage": fuselage, "damping": table.get("damping")}
 
 
+def _march(source: str, run: str, raw: dict, base) -> dict | None:
+    """The checked ``[march]`` table of a gust march (defaults filled), None for other runs."""
+    if run != "gust":
+        if "march" in raw:
+            raise InputError(source, "march", f"a [march] table is for run = \"gust\", not \"{run}\"")
+        return None
+    if base.gust is None:
+        raise InputError(source, "run", f"\"gust\" needs a [gust] table in the case {base.source}")
+    return check_table(source, "march", raw.get("march", {}), MARCH_FIELDS)
+
+
 def _top_level(source: str, raw: dict) -> dict:
     """The checked top-level keys (``case``, ``run``, ``seed``, ``samples``)."""
-    allowed = (*TOP_LEVEL_FIELDS, "vary", "vibration")
+    allowed = (*TOP_LEVEL_FIELDS, "vary", "vibration", "march")
     for key in raw:
         if key not in allowed:
             raise InputError(source, key, "unknown key; allowed: " + ", ".join(allowed))
@@ -370,14 +417,62 @@ def load_sweep(path: str | Path) -> Sweep:
     vibration = _vibration(source, path.parent, raw["vibration"]) if "vibration" in raw else None
     if top["run"] == "trim" and base.trim is None:
         raise InputError(source, "run", f"\"trim\" needs a [trim] table in the case {case_path}")
+    march = _march(source, top["run"], raw, base)
+    if march is not None and vibration is not None:
+        raise InputError(source, "vibration", "seat vibration of a gust march is not a sweep result: "
+                                              "run = \"gust\" gives the hub loads' extremes")
     names, axes = _axes(source, top, vary, base.rotor.n_blades)
     count = int(np.prod([len(a) for a in axes]))
     if count > MAX_CASES:
         raise InputError(source, "vary", f"defines {count} cases, more than {MAX_CASES}")
+    _check_fuselage(source, vibration, base, vary, names, axes)
     case_raw = load_toml(case_path)
     sweep = Sweep(source, str(case_path), top["run"], vibration, names, [],
-                  (case_raw, load_toml(case_path.parent / case_raw["rotor"])))
+                  (case_raw, load_toml(case_path.parent / case_raw["rotor"])), march)
     return replace(sweep, cases=_plans(sweep, case_path, names, axes))
+
+
+def _fuselage_file(vibration: dict | None, base) -> str | None:
+    """The fuselage file of the sweep's vibration: its own, else the base case's."""
+    if vibration is None:
+        return None
+    return vibration["fuselage"] or base.fuselage
+
+
+def _check_fuselage(source: str, vibration: dict | None, base, vary: dict, names: list, axes: list) -> None:
+    """Each fuselage parameter names a number of the fuselage file, and its smallest and
+    largest values make a valid fuselage (the message names the parameter and the file's).
+
+    Raises
+    ------
+    InputError
+        A fuselage parameter without ``[vibration]``, one the file does not have, or a value
+        the fuselage file refuses.
+    """
+    from .fe.model import parse_fuselage
+    columns = dict(zip(names, zip(*[list(itertools.chain(*combo)) for combo in itertools.product(*axes)])))
+    params = [n for n in names if n.split(".")[0] == FUSELAGE]
+    if not params:
+        return
+    where = {n: f"vary.{sec}.{n}" for sec in SECTIONS for n in _flatten(source, "", vary.get(sec, {}))}
+    path = _fuselage_file(vibration, base)
+    if path is None:
+        raise InputError(source, where[params[0]], "a fuselage parameter needs a [vibration] table and a fuselage")
+    raw = load_toml(path)
+    for name in params:
+        key = name.split(".", 1)[1]
+        table, parts = raw, key.split(".")
+        for part in parts[:-1]:
+            table = table.get(part) if isinstance(table, dict) else None
+        known = isinstance(table, dict) and isinstance(table.get(parts[-1]), (int, float)) \
+            and not isinstance(table.get(parts[-1]), bool)
+        if not known and key not in ("modal.damping", "structure.mass"):
+            raise InputError(source, where[name], f"unknown field: {path} has no number {key}")
+        for value in (min(columns[name]), max(columns[name])):
+            try:
+                parse_fuselage(fuselage_inputs(raw, {key: value}), path)
+            except InputError as exc:
+                raise InputError(source, where[name], f"{value:g} is refused by {path}: {exc.problem}") from None
 
 
 def _plans(sweep: Sweep, case_path: Path, names: list, axes: list) -> list[CasePlan]:
@@ -391,5 +486,6 @@ def _plans(sweep: Sweep, case_path: Path, names: list, axes: list) -> list[CaseP
     plans = []
     for index, combo in enumerate(itertools.product(*axes)):
         values = dict(zip(names, itertools.chain(*combo)))
-        plans.append(CasePlan(index, values, input_key(*sweep.inputs(CasePlan(index, values, "")), extra)))
+        own = {"fuselage_values": fuselage_values(values)} if fuselage_values(values) else {}
+        plans.append(CasePlan(index, values, input_key(*sweep.inputs(CasePlan(index, values, "")), {**extra, **own})))
     return plans

@@ -27,18 +27,22 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterator
 
+import numpy as np
+from threadpoolctl import threadpool_limits
+
 from . import interrupts
 from .cases import Case, parse_case
 from .codegen import compiling
-from .errors import InputError, SymrotorError
+from .errors import ConvergenceError, InputError, SymrotorError
 from .harmonics import as_list
 from .io import write_text
 from .response import solve_periodic
-from .sweep import CasePlan, Sweep, case_inputs
+from .sweep import CasePlan, Sweep, case_inputs, fuselage_inputs, fuselage_values
 from .targets import CONTROL_NAMES
 from .trim import solve_trim
 
-__all__ = ["CASES", "LOCK", "MEMBERS", "SweepRun", "exclusive", "finished_cases", "run_sweep", "table_rows", "write_tables"]
+__all__ = ["CASES", "LOCK", "MEMBERS", "SweepRun", "exclusive", "finished_cases", "run_case", "run_sweep", "solve_case",
+           "table_rows", "write_record", "write_tables"]
 
 #: The directory of the case files inside the output directory.
 CASES = "cases"
@@ -103,14 +107,16 @@ def response_columns(response) -> dict:
 
 
 def vibration_columns(points: list) -> dict:
-    """Seat-acceleration harmonics (``port_z_1_g``: amplitude in g, n = 1 .. 2N + 1), ISO 2631-1
-    weighted r.m.s. (m/s^2), total value ``a_v`` and comfort of every point."""
+    """Seat-acceleration harmonics (``port_z_1_g``: amplitude in g, ``port_z_1_phase_deg`` its
+    phase in deg, n = 1 .. 2N + 1), ISO 2631-1 weighted r.m.s. (m/s^2), total value ``a_v``
+    and comfort of every point."""
     out = {}
     for p in points:
         block = p.to_json()
         for d, rows in block["harmonics"].items():
             for h in rows:
                 out[f"{p.point}_{d}_{h['n']}_g"] = _finite(h["amplitude_g"])
+                out[f"{p.point}_{d}_{h['n']}_phase_deg"] = _finite(h["phase_deg"])
         for d, v in block["weighted_rms_ms2"].items():
             out[f"{p.point}_weighted_rms_{d}_ms2"] = _finite(v)
         out[f"{p.point}_a_v_ms2"] = _finite(block["total_value_ms2"])
@@ -118,22 +124,65 @@ def vibration_columns(points: list) -> dict:
     return out
 
 
-def _airframe(task: dict, case: Case):
-    """The airframe of the vibration, built once per process for each fuselage and points."""
+def _airframe(task: dict, case: Case, values: dict):
+    """The airframe of the vibration, built once per process for each fuselage, its
+    parameters' ``values`` (:func:`symrotor.sweep.fuselage_values`) and the points."""
     from .cabin_vibration import airframe
     vib = task["vibration"]
     path = vib["fuselage"] or case.fuselage
-    key = (path, tuple(vib["points"]), vib["damping"])
+    key = (path, tuple(sorted(values.items())), tuple(vib["points"]), vib["damping"])
     if key not in _frames:
-        _frames[key] = airframe(vib["fuselage"], case, tuple(vib["points"]), vib["damping"])
+        model = None
+        if values:
+            from .fe.model import parse_fuselage
+            from .validation import load_toml
+            model = parse_fuselage(fuselage_inputs(load_toml(path), values), path)
+        _frames[key] = airframe(vib["fuselage"], case, tuple(vib["points"]), vib["damping"], model=model)
     return _frames[key]
 
 
-def _solve(case: Case, task: dict, compiled: bool) -> dict:
-    """Run what the sweep asks of one case; its result columns."""
+def gust_columns(case: Case, options: dict, compiled: bool) -> dict:
+    """The hub loads through the case's gust: a march (Radau) from the case's periodic state
+    (trimmed to its ``[trim]`` targets if it has them) ``lead_s`` before the gust's onset to
+    ``tail_s`` after it has passed. Columns ``gust_T_mean_before`` (the mean over the last
+    revolution before the onset), ``gust_T_max`` and ``gust_T_min`` (from the onset on), N
+    for forces and N m for moments, and the march's wall time.
+
+    Raises
+    ------
+    ConvergenceError
+        If the march stopped early (its reason).
+    """
+    from .simulation import simulate
+    gust, omega = case.gust, case.rotor.omega
+    start = max(gust.onset - options["lead_s"], 0.0)
+    duration = gust.onset - start + gust.duration(case.flight_speed) + options["tail_s"]
+    sim = simulate(case, duration * omega / (2 * math.pi), options["dpsi_deg"], start="trim",
+                   gust_time_offset=start, method="radau", compiled=compiled)
+    result = sim.result
+    if result.stopped:
+        raise ConvergenceError(f"the gust march stopped: {result.stopped}")
+    clock = result.t + start
+    before = (clock < gust.onset) & (clock >= gust.onset - 2 * math.pi / omega)
+    during = clock >= gust.onset
+    out = {}
+    for load, history in result.hub.items():
+        history = np.asarray(history)
+        out[f"gust_{load}_mean_before"] = _finite(history[before].mean()) if before.any() else None
+        out[f"gust_{load}_max"] = _finite(history[during].max())
+        out[f"gust_{load}_min"] = _finite(history[during].min())
+    out["march_wall_time_s"] = _finite(result.wall_time)
+    return out
+
+
+def _solve(case: Case, task: dict, compiled: bool, values: dict) -> dict:
+    """Run what the sweep asks of one case (``values`` its fuselage parameters); its result columns."""
+    if task["run"] == "gust":
+        return gust_columns(case, task["march"], compiled)
     if task["vibration"] is not None:
         from .cabin_vibration import case_vibration
-        result = case_vibration(case, _airframe(task, case), trim=task["run"] == "trim", compiled=compiled)
+        frame = _airframe(task, case, values)
+        result = case_vibration(case, frame, trim=task["run"] == "trim", compiled=compiled)
         return {**response_columns(result.response), **vibration_columns(result.points)}
     if task["run"] == "trim":
         res = solve_trim(case, case.trim)
@@ -142,11 +191,18 @@ def _solve(case: Case, task: dict, compiled: bool) -> dict:
     return response_columns(solve_periodic(case))
 
 
-def run_case(plan: CasePlan, task: dict, case_path: str, base: tuple, out_dir: str, compiled: bool) -> dict:
-    """Run one case (``base`` the parsed case and rotor files) and write its file atomically; return its record.
+def solve_case(plan: CasePlan, task: dict, case_path: str, base: tuple, compiled: bool) -> dict:
+    """Run one case (``base`` the parsed case and rotor files); its record, not written.
 
-    Every error but an interrupt is the case's failure, with its reason.
+    Every error but an interrupt is the case's failure, with its reason. The case runs on one
+    BLAS thread wherever it runs (this process, a local worker, a Dask worker): the thread
+    count changes the last bits of OpenBLAS's sums, and a row must not depend on where it ran.
     """
+    with threadpool_limits(1):
+        return _solve_record(plan, task, case_path, base, compiled)
+
+
+def _solve_record(plan: CasePlan, task: dict, case_path: str, base: tuple, compiled: bool) -> dict:
     t0 = time.perf_counter()
     record = {"key": plan.key, "index": plan.index, "values": plan.values, "converged": False, "reason": "",
               "results": {}, "pid": os.getpid()}
@@ -154,14 +210,25 @@ def run_case(plan: CasePlan, task: dict, case_path: str, base: tuple, out_dir: s
         case_raw, rotor_raw = case_inputs(*base, plan.values)
         case = parse_case(case_raw, case_path, rotor_raw)
         with compiling(compiled):
-            record["results"] = _solve(case, task, compiled)
+            record["results"] = _solve(case, task, compiled, fuselage_values(plan.values))
         record["converged"] = True
     except Exception as exc:
         if interrupts.caused(exc):
             raise
         record["reason"] = str(exc) or type(exc).__name__
     record["wall_time_s"] = time.perf_counter() - t0
-    write_text(Path(out_dir) / CASES / f"{plan.key}.json", json.dumps(record, allow_nan=False) + "\n")
+    return record
+
+
+def write_record(out_dir: str | Path, record: dict) -> None:
+    """Write a case's record atomically as ``DIR/cases/KEY.json``."""
+    write_text(Path(out_dir) / CASES / f"{record['key']}.json", json.dumps(record, allow_nan=False) + "\n")
+
+
+def run_case(plan: CasePlan, task: dict, case_path: str, base: tuple, out_dir: str, compiled: bool) -> dict:
+    """:func:`solve_case`, its file written atomically by the process that ran it; its record."""
+    record = solve_case(plan, task, case_path, base, compiled)
+    write_record(out_dir, record)
     return record
 
 
@@ -230,11 +297,35 @@ def _stop(executor: ProcessPoolExecutor) -> None:
     executor.shutdown(wait=True, cancel_futures=True)
 
 
+#: The environment of worker processes: one BLAS / OpenMP thread each, so that N workers
+#: keep N cores busy instead of fighting over them (numpy's OpenBLAS starts a thread per core).
+WORKER_THREADS = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
+@contextmanager
+def _worker_environment() -> Iterator[None]:
+    """:data:`WORKER_THREADS` in the environment the worker processes start with (a value
+    the user set is kept); the parent's own environment after the block as before."""
+    before = {k: os.environ.get(k) for k in WORKER_THREADS}
+    for key, value in WORKER_THREADS.items():
+        os.environ.setdefault(key, value)
+    try:
+        yield
+    finally:
+        for key, value in before.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
+
+
 def _in_pool(todo: list, args: tuple, workers: int, done: Callable[[dict], None]) -> None:
     """Run ``todo`` in ``workers`` processes, calling ``done`` with each record as it comes."""
-    executor = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=_worker_init)
-    try:
+    with _worker_environment():  # the processes start at the first submit
+        executor = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
+                                       initializer=_worker_init)
         futures = {executor.submit(run_case, plan, *args) for plan in todo}
+    try:
         while futures:
             ready, futures = wait(futures, timeout=0.5, return_when=FIRST_COMPLETED)
             interrupts.check()
@@ -276,7 +367,7 @@ def _in_pools(todo: list, args: tuple, workers: int, records: dict, done: Callab
 
 
 def run_sweep(sweep: Sweep, out_dir: str | Path, workers: int = 1, compiled: bool = False,
-              report: Callable[[int, int, int, int, float], None] | None = None) -> SweepRun:
+              report: Callable[[int, int, int, int, float], None] | None = None, client=None) -> SweepRun:
     """Run the cases of ``sweep`` not yet finished in ``out_dir``, then rebuild its tables.
 
     Parameters
@@ -290,6 +381,8 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, workers: int = 1, compiled: boo
         Whether the blade Functions run as compiled code (built once, shared through the cache).
     report : callable, optional
         ``report(done, failed, total, ran, elapsed_s)`` after each case.
+    client : distributed.Client, optional
+        Run the cases on this Dask cluster instead (:mod:`symrotor.sweepdask`; ``workers`` unused).
 
     Returns
     -------
@@ -299,13 +392,14 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, workers: int = 1, compiled: boo
         t0 = time.perf_counter()
         records = finished_cases(out_dir, sweep)
         skipped = len(records)
-        _run_todo(sweep, out_dir, workers, compiled, records, report)
+        _run_todo(sweep, out_dir, workers, compiled, records, report, client)
         failed = sum(not r["converged"] for r in records.values())
         return SweepRun(len({p.key for p in sweep.cases}), skipped, len(records) - skipped, failed,
                         time.perf_counter() - t0, write_tables(sweep, out_dir))
 
 
-def _run_todo(sweep: Sweep, out_dir: str | Path, workers: int, compiled: bool, records: dict, report) -> None:
+def _run_todo(sweep: Sweep, out_dir: str | Path, workers: int, compiled: bool, records: dict, report,
+              client=None) -> None:
     """Run the cases without a record, adding their records to ``records`` as they finish."""
     t0 = time.perf_counter()
     skipped = len(records)
@@ -321,14 +415,34 @@ def _run_todo(sweep: Sweep, out_dir: str | Path, workers: int, compiled: bool, r
 
     if report:
         report(len(records), sum(not r["converged"] for r in records.values()), total, 0, 0.0)
-    if todo and (workers == 1 or compiled):
-        # With compiled code the first case builds it (once, into the cache) before the workers load it.
+    # Compiled code not in the cache yet: the first case builds it, alone, before the workers load it.
+    build_first = bool(todo) and _code_to_build(sweep, compiled)
+    if client is not None:
+        from .sweepdask import run_on_cluster
+        task = (sweep.task(), sweep.case_path, sweep.base, compiled)
+        return run_on_cluster(client, solve_case, todo, task, build_first, done,
+                              lambda record: write_record(out_dir, record))
+    if todo and (workers == 1 or build_first):
         done(run_case(todo.pop(0), *args))
     if workers == 1 or len(todo) <= 1:
         for plan in todo:
             done(run_case(plan, *args))
     else:
         _in_pools(todo, args, workers, records, done)
+
+
+def _code_to_build(sweep: Sweep, compiled: bool) -> bool:
+    """Whether the cases run compiled code that is not in the cache yet (for the base case's
+    blade model; a sweep of the model's fields builds the others in the workers)."""
+    if not compiled:
+        return False
+    from .models import build_blade_model
+    from .response import PERIODIC_FUNCTIONS
+    try:
+        case = parse_case(sweep.base[0], sweep.case_path, sweep.base[1])
+    except InputError:
+        return True
+    return not build_blade_model(case.rotor.discretisation).fast_is_cached(PERIODIC_FUNCTIONS)
 
 
 def table_rows(sweep: Sweep, records: dict) -> tuple[list, list]:

@@ -111,6 +111,13 @@ def _table(path: Path) -> list[dict]:
     ('run = "trim"\n[vary.grid]\nflight.mu = [0.1]', "run"),
     ('[vibration]\npoints = []\n[vary.grid]\nflight.mu = [0.1]', "vibration.points"),
     ('[vary]', "vary"),
+    ('run = "gust"\n[vary.grid]\nflight.mu = [0.1]', "run"),  # the case has no [gust]
+    ('[march]\nlead_s = 1.0\n[vary.grid]\nflight.mu = [0.1]', "march"),  # a march table for a response
+    ('[vary.grid]\nfuselage.sections.boom.wall = [0.002]', "vary.grid.fuselage.sections.boom.wall"),  # no [vibration]
+    ('[vibration]\n[vary.grid]\nfuselage.sections.boom.colour = [1.0]', "vary.grid.fuselage.sections.boom.colour"),
+    ('[vibration]\n[vary.grid]\nfuselage.sections.boom.wall = [0.002, -0.001]', "vary.grid.fuselage.sections.boom.wall"),
+    ('seed = 1\nsamples = 2\n[vibration]\n[vary.random]\nfuselage.modal.damping = '
+     '{ distribution = "uniform", low = 0.5, high = 1.5 }', "vary.random.fuselage.modal.damping"),
 ])
 def test_a_bad_sweep_file_is_one_line_naming_the_file_and_field(files, cli, edit, field):
     path = _sweep(files, f'case = "case.toml"\n{edit}\n', "bad.toml")
@@ -236,6 +243,49 @@ def test_seat_vibration_columns_when_asked(files, cli):
     assert "starboard_z_4_g" not in rows[0] and "hub_T_4_amp" in rows[0]
 
 
+def test_fuselage_fields_are_swept_with_the_rotor_solved_alike(files, cli):
+    # The tail-boom tube's wall and the modal damping of the airframe: the rotor's loads are
+    # the same in every row (the airframe does not feed back), the seat's 4/rev is not.
+    text = ('case = "case.toml"\n[vibration]\npoints = ["port"]\n[vary.grid]\nflight.mu = [0.15]\n'
+            'fuselage.sections.boom.wall = [0.0016, 0.0032]\n[vary.zip]\nfuselage.modal.damping = [0.01, 0.04]\n')
+    sweep = load_sweep(_sweep(files, text, "fuselage.toml"))
+    assert len({c.key for c in sweep.cases}) == 4
+    out = files / "fuselage_fields"
+    r = cli("sweep", files / "fuselage.toml", "--out", out, "--no-compiled", "--json")
+    assert r.returncode == 0, r.stderr
+    rows = _table(out / "results.csv")
+    assert all(row["converged"] == "True" for row in rows) and len(rows) == 4
+    assert len({row["hub_Mx_4_amp"] for row in rows}) == 1
+    assert len({row["port_z_4_g"] for row in rows}) == 4
+
+
+GUST = '[gust]\ndirection = "vertical"\namplitude = 1.0\nonset = 0.5\nlength = 4.0\n'
+
+
+def test_a_gust_march_sweep_gives_the_hub_loads_through_the_gust(files, cli):
+    # A 4 m vertical 1 - cos gust at mu = 0.1 (about 0.2 s), amplitude 1 and 3 m/s: the
+    # state before the gust is the same periodic one, and the thrust's rise through the gust
+    # grows with the amplitude nearly in proportion (measured 2.97 for 3 x; the response's
+    # own 4/rev ripple and the inflow keep it from exactly 3).
+    (files / "gust_case.toml").write_text(CASE.format(fuselage=ROOT / "models" / "fuselage_truss_placed.toml") + GUST)
+    text = 'case = "gust_case.toml"\nrun = "gust"\n[march]\nlead_s = 0.2\ntail_s = 0.1\n' \
+           '[vary.grid]\ngust.amplitude = [1.0, 3.0]\n'
+    bad = _sweep(files, text.replace("lead_s = 0.2", "lead_s = 0.1"), "gust_bad.toml")
+    with pytest.raises(InputError, match="march.lead_s"):
+        load_sweep(bad)
+    out = files / "gust"
+    r = cli("sweep", _sweep(files, text, "gust.toml"), "--out", out, "--no-compiled", "--json")
+    assert r.returncode == 0, r.stderr
+    rows = _table(out / "results.csv")
+    assert [row["converged"] for row in rows] == ["True", "True"], rows
+    before = [float(row["gust_T_mean_before"]) for row in rows]
+    assert before[0] == before[1] and before[0] > 0
+    rise = [float(row["gust_T_max"]) - b for row, b in zip(rows, before)]
+    assert rise[0] > 0 and 2.7 < rise[1] / rise[0] < 3.3, rise
+    assert float(rows[0]["gust_T_min"]) < before[0] < float(rows[0]["gust_T_max"])
+    assert {f"gust_{k}_max" for k in ("T", "H", "Y", "Mx", "My", "Q")} <= set(rows[0])
+
+
 def _wait_for_cases(proc: subprocess.Popen, directory: Path, count: int, timeout: float = 60.0) -> None:
     t0 = time.monotonic()
     while time.monotonic() - t0 < timeout:
@@ -305,3 +355,37 @@ def test_a_killed_worker_is_replaced_and_its_case_run_again(files):
     summary = json.loads(stdout)
     assert (summary["ran"], summary["failed"]) == (10, 0) and len(_stamps(out / CASES)) == 10
     assert len(_table(out / "results.csv")) == 10
+
+
+# -- on a Dask cluster -------------------------------------------------------------------------
+
+def test_a_dask_local_cluster_gives_the_table_of_local_processes_row_for_row(files, cli):
+    pytest.importorskip("distributed", reason="the dask extra (dask, distributed) is not installed")
+    path = _sweep(files, SWEEP)
+    local, dask = files / "dask_local_processes", files / "dask_cluster"
+    r1 = cli("sweep", path, "--out", local, "--no-compiled", "--workers", "2", "--json")
+    assert r1.returncode == 0, r1.stderr
+    r2 = cli("sweep", path, "--out", dask, "--no-compiled", "--scheduler", "local:2", "--json")
+    assert r2.returncode == 0, r2.stderr
+    s2 = json.loads(r2.stdout)
+    assert (s2["cases"], s2["ran"], s2["failed"], s2["workers"], s2["scheduler"]) == (4, 4, 0, 2, "local:2")
+    rows = _table(dask / "results.csv")
+    assert rows == _table(local / "results.csv") and len(rows) == 4  # every column, to the last digit
+    assert sorted(p.name for p in (dask / CASES).iterdir()) == sorted(p.name for p in (local / CASES).iterdir())
+    pids = {json.loads(p.read_text())["pid"] for p in (dask / CASES).glob("*.json")}
+    assert os.getpid() not in pids and len(pids) == 2  # the cluster's two workers ran them
+    # The same command again resumes: nothing to run, the same table.
+    r3 = cli("sweep", path, "--out", dask, "--no-compiled", "--scheduler", "local:2", "--json")
+    assert json.loads(r3.stdout)["ran"] == 0 and _table(dask / "results.csv") == rows
+
+
+@pytest.mark.parametrize("args, field", [
+    (["--scheduler", "nowhere"], "--scheduler"), (["--scheduler", "local:0"], "--scheduler"),
+    (["--scheduler", "local:x"], "--scheduler"), (["--workers", "2", "--scheduler", "local:2"], "--workers"),
+])
+def test_a_bad_scheduler_is_one_line_before_any_case_runs(files, cli, args, field):
+    out = files / "bad_scheduler"
+    r = cli("sweep", _sweep(files, SWEEP), "--out", out, "--no-compiled", "--json", *args)
+    lines = r.stderr.splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and field in lines[0], r.stderr
+    assert not (out / CASES).exists() or not list((out / CASES).iterdir())
