@@ -89,3 +89,34 @@ def markdown_table(header: list[str], rows: list[list], fmt: str = "{:.4g}") -> 
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(cell(v) for v in r) + " |" for r in rows]
     return "\n".join(lines)
+
+
+def run_study_sweep(sweep, out: Path, workers: int = 1, scheduler: str | None = None, report=None):
+    """Run a study's sweep (:func:`symrotor.sweeprun.run_sweep`, compiled code) into ``out``, in
+    ``workers`` local processes or on the Dask cluster ``scheduler``. Returns the SweepRun,
+    or None after Ctrl-C or SIGTERM (one line on stderr: the finished cases are kept and the
+    same command resumes)."""
+    import sys
+
+    from symrotor import interrupts
+    from symrotor.errors import SymrotorError
+    from symrotor.sweeprun import run_sweep
+
+    try:
+        with interrupts.recorded():
+            if scheduler:
+                from symrotor.sweepdask import cluster
+                with cluster(scheduler) as client:
+                    return run_sweep(sweep, out, compiled=True, report=report, client=client)
+            return run_sweep(sweep, out, workers, compiled=True, report=report)
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: the finished cases are kept in {out}; the same command resumes", file=sys.stderr)
+        return None
+    except SymrotorError as exc:
+        raise SystemExit(f"error: {exc}") from None
+
+
+def read_table(path) -> list[dict]:
+    """The rows of a sweep's results.csv as dicts of strings, ``converged`` a bool."""
+    with open(path, newline="") as f:
+        return [{**r, "converged": r["converged"] == "True"} for r in csv.DictReader(f)]
