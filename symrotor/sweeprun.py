@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Callable, Iterator
 
 import numpy as np
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from . import interrupts
 from .cases import Case, parse_case
@@ -198,19 +198,32 @@ def solve_case(plan: CasePlan, task: dict, case_path: str, base: tuple, compiled
     BLAS thread wherever it runs (this process, a local worker, a Dask worker): the thread
     count changes the last bits of OpenBLAS's sums, and a row must not depend on where it ran.
     """
-    with threadpool_limits(1):
+    with _blas().limit(limits=1, user_api="blas"):
         return _solve_record(plan, task, case_path, base, compiled)
 
 
+_controller: list = []
+
+
+def _blas() -> ThreadpoolController:
+    """The process's BLAS libraries, found once (a new search each case costs 10 ms)."""
+    if not _controller:
+        _controller.append(ThreadpoolController())
+    return _controller[0]
+
+
 def _solve_record(plan: CasePlan, task: dict, case_path: str, base: tuple, compiled: bool) -> dict:
+    """:func:`solve_case` on the threads it was given; ``solve_s`` the solve alone, s."""
     t0 = time.perf_counter()
     record = {"key": plan.key, "index": plan.index, "values": plan.values, "converged": False, "reason": "",
               "results": {}, "pid": os.getpid()}
     try:
         case_raw, rotor_raw = case_inputs(*base, plan.values)
         case = parse_case(case_raw, case_path, rotor_raw)
+        t_solve = time.perf_counter()
         with compiling(compiled):
             record["results"] = _solve(case, task, compiled, fuselage_values(plan.values))
+        record["solve_s"] = time.perf_counter() - t_solve
         record["converged"] = True
     except Exception as exc:
         if interrupts.caused(exc):

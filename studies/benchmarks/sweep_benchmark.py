@@ -18,8 +18,12 @@ Reported, each as the median of the repeats with their range:
   model built, one BLAS thread as in a sweep), i.e. everything but the solve: starting the
   workers and building their models, reading and hashing, the pool or the cluster,
   writing the case files and the table;
+* the same against the run's own solves (``solve_s`` of each case file: the solve in the
+  worker, at the load of that moment), which a change of the machine's load between the
+  sweep and the solve-alone measurement does not touch;
 * its part outside the cases: the run's wall time times the workers less the cases' own
-  wall times (``wall_time_s`` of each case file), i.e. start-up and scheduling.
+  wall times (``wall_time_s`` of each case file), i.e. start-up and scheduling; and the
+  slowest cases, each worker's first, which builds the blade model.
 
 Run: ``python studies/benchmarks/sweep_benchmark.py [--cases N] [--repeats R] [--no-dask]``
 (default 40 cases, 3 repeats).
@@ -63,8 +67,10 @@ def run(path: Path, out: Path, options: list[str]) -> dict:
     t0 = time.perf_counter()
     proc = subprocess.run([sys.executable, "-m", "symrotor", "sweep", str(path), "--out", str(out), *options,
                            "--compiled", "--json"], cwd=ROOT, capture_output=True, text=True, check=True)
-    in_cases = sum(json.loads(p.read_text())["wall_time_s"] for p in (out / "cases").glob("*.json"))
-    return {**json.loads(proc.stdout), "process_s": time.perf_counter() - t0, "in_cases_s": in_cases}
+    records = [json.loads(p.read_text()) for p in (out / "cases").glob("*.json")]
+    return {**json.loads(proc.stdout), "process_s": time.perf_counter() - t0,
+            "in_cases_s": sum(r["wall_time_s"] for r in records), "solving_s": sum(r["solve_s"] for r in records),
+            "first_s": sorted(r["wall_time_s"] for r in records)[-min(len(records), 2):]}
 
 
 def solve_times(path: Path, count: int) -> list[float]:
@@ -126,9 +132,11 @@ def main() -> None:
         per_case = [r["wall_time_s"] * w / r["ran"] for r in runs]
         overhead = [1 - mean_solve / p for p in per_case]
         outside = [1 - r["in_cases_s"] / (r["wall_time_s"] * w) for r in runs]
+        own = [1 - r["solving_s"] / (r["wall_time_s"] * w) for r in runs]
         print(f"  {name}: {_spread(rates[name], '{:.3g}')} cases/s; {_spread(per_case, '{:.3f}')} s per case per "
-              f"worker: overhead {_spread(overhead, '{:.1%}')}, "
-              f"of which outside the cases {_spread(outside, '{:.1%}')}")
+              f"worker: overhead against the solve alone {_spread(overhead, '{:.1%}')}, against the run's own "
+              f"solves {_spread(own, '{:.1%}')}, of which outside the cases {_spread(outside, '{:.1%}')}; "
+              f"slowest cases (model built) {', '.join(f'{v:.2f}' for v in runs[0]['first_s'])} s")
     base = rates["1 worker"]
     for name in list(setups)[1:]:
         ratios = [b / a for a, b in zip(base, rates[name])]
