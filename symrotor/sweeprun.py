@@ -213,8 +213,10 @@ def _blas() -> ThreadpoolController:
 
 
 def _solve_record(plan: CasePlan, task: dict, case_path: str, base: tuple, compiled: bool) -> dict:
-    """:func:`solve_case` on the threads it was given; ``solve_s`` the solve alone, s."""
-    t0 = time.perf_counter()
+    """:func:`solve_case` on the threads it was given; ``solve_s`` the solve alone and
+    ``cpu_s`` the process's CPU time in the case, s (``cpu_s`` below ``wall_time_s``: the
+    process waited for a core)."""
+    t0, cpu0 = time.perf_counter(), time.process_time()
     record = {"key": plan.key, "index": plan.index, "values": plan.values, "converged": False, "reason": "",
               "results": {}, "pid": os.getpid()}
     try:
@@ -230,6 +232,7 @@ def _solve_record(plan: CasePlan, task: dict, case_path: str, base: tuple, compi
             raise
         record["reason"] = str(exc) or type(exc).__name__
     record["wall_time_s"] = time.perf_counter() - t0
+    record["cpu_s"] = time.process_time() - cpu0
     return record
 
 

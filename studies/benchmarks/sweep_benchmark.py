@@ -23,7 +23,12 @@ Reported, each as the median of the repeats with their range:
   sweep and the solve-alone measurement does not touch;
 * its part outside the cases: the run's wall time times the workers less the cases' own
   wall times (``wall_time_s`` of each case file), i.e. start-up and scheduling; and the
-  slowest cases, each worker's first, which builds the blade model.
+  slowest cases, each worker's first, which builds the blade model;
+* the CPU time of a case (``cpu_s``, median) and the share of the run its workers spent on a
+  core: on a machine that other work loads, the wall-clock speed-up says little, but a CPU
+  time a case that does not grow from 1 to 2 workers says that the workers do not get in
+  each other's way (no thread oversubscription), so that 2 free cores give about 2x less
+  the start-up.
 
 Run: ``python studies/benchmarks/sweep_benchmark.py [--cases N] [--repeats R] [--no-dask]``
 (default 40 cases, 3 repeats).
@@ -70,7 +75,8 @@ def run(path: Path, out: Path, options: list[str]) -> dict:
     records = [json.loads(p.read_text()) for p in (out / "cases").glob("*.json")]
     return {**json.loads(proc.stdout), "process_s": time.perf_counter() - t0,
             "in_cases_s": sum(r["wall_time_s"] for r in records), "solving_s": sum(r["solve_s"] for r in records),
-            "first_s": sorted(r["wall_time_s"] for r in records)[-min(len(records), 2):]}
+            "first_s": sorted(r["wall_time_s"] for r in records)[-min(len(records), 2):],
+            "cpu_s": statistics.median(r["cpu_s"] for r in records), "cpu_sum_s": sum(r["cpu_s"] for r in records)}
 
 
 def solve_times(path: Path, count: int) -> list[float]:
@@ -137,6 +143,9 @@ def main() -> None:
               f"worker: overhead against the solve alone {_spread(overhead, '{:.1%}')}, against the run's own "
               f"solves {_spread(own, '{:.1%}')}, of which outside the cases {_spread(outside, '{:.1%}')}; "
               f"slowest cases (model built) {', '.join(f'{v:.2f}' for v in runs[0]['first_s'])} s")
+        on_cpu = [r["cpu_sum_s"] / (r["wall_time_s"] * w) for r in runs]
+        print(f"    CPU time a case (median) {_spread([r['cpu_s'] for r in runs], '{:.3f}')} s; the workers were on a "
+              f"core {_spread(on_cpu, '{:.0%}')} of the run (the rest: waiting for one, or start-up)")
     base = rates["1 worker"]
     for name in list(setups)[1:]:
         ratios = [b / a for a, b in zip(base, rates[name])]
