@@ -3,7 +3,8 @@
 A sweep file is TOML (keys in ``docs/cli.md``)::
 
     case = "cases/rotor4_mu005.toml"     # the base case, relative to this file
-    run = "response"                      # or "trim" (the case's [trim] targets)
+    run = "response"                      # or "trim" (the case's [trim] targets), or "gust"
+    [march]                               # run = "gust": lead_s, tail_s, dpsi_deg
     seed = 1                              # with [vary.random]
     samples = 100                         # random draws per grid and zip point
     [vibration]                           # optional: seat acceleration at these points
@@ -19,8 +20,9 @@ A parameter is named as in the files: ``flight.*``, ``controls.*``, ``inflow.*``
 ``gust.*``, ``solver.*`` and ``trim.*`` of the case; ``rotor.*``, ``blade.*``, ``air.*`` and
 ``model.*`` of the rotor file; ``blades.K.*`` for blade K's override (a blade field, a
 non-rotating frequency, ``pitch_offset_deg`` or ``scale.FIELD``), merged into the override
-of blade K if the rotor or case file has one. Values are checked against the ranges the
-files accept. The cases are the product of the grid's points, the zip's points and the
+of blade K if the rotor or case file has one; with ``[vibration]``, ``fuselage.PATH`` for a
+number of the fuselage file (``fuselage.sections.boom.wall``), applied to the airframe only.
+Values are checked against the ranges the files accept. The cases are the product of the grid's points, the zip's points and the
 random samples; sample ``s`` draws the same values at every grid point (common random
 numbers), and each parameter's draws depend only on the seed and its name.
 """
