@@ -7,7 +7,8 @@ tab and a tip balance-weight station at their neutral values), trimmed at every 
 the same thrust and zero hub moments. The adjustments (symrotor balance, docs/optimisation.md):
 pitch links (deg), trim tabs (cm0) and tip weights (kg), each alone and all together, from exact
 influence coefficients, confirmed by nonlinear trims. The identification fits one blade's error
-(lift slope or pitch) to the 1/rev of the odd rotor, noise-free and with 5 % noise (20 draws).
+(lift slope or pitch) to the odd rotor's 1/rev at mu = 0.05 and 0.15, noise-free and with 5 %
+noise (10 draws).
 
 Writes ``track_balance.csv/.png`` (the 1/rev vertical acceleration at both seats per condition:
 as built and after each adjustment), ``track_balance_adjustments.csv``,
@@ -35,7 +36,8 @@ CASE = CASES / "rotor4_asym_design_mu015.toml"
 POINTS = ("port", "starboard")
 MUS = [0.0, 0.05, 0.10, 0.15]
 KINDS = ["pitch", "tab", "weight"]
-NOISE, DRAWS = 0.05, 20
+#: The identification: the conditions it uses (of MUS), the noise and the number of noisy draws.
+ID_MUS, NOISE, DRAWS = [0.05, 0.15], 0.05, 10
 
 
 def _plot(path: Path, rows: dict) -> None:
@@ -83,16 +85,16 @@ def main() -> None:
 
     # Identification: the odd rotor's 1/rev as the measurement, the nominal rotor as the model.
     nominal = replace(case, rotor=replace(case.rotor, blades=(case.rotor.blades[1],) * case.rotor.n_blades))
-    measured = [np.array(b) for b in res.before]
+    measured = [np.array(res.before[MUS.index(m)]) for m in ID_MUS]
     id_rows = []
-    clean = identify(nominal, case.trim, MUS, measured, transfer, POINTS, kinds=("lift_slope", "pitch"))
+    clean = identify(nominal, case.trim, ID_MUS, measured, transfer, POINTS, kinds=("lift_slope", "pitch"))
     id_rows.append(["noise-free", clean[0].blade, clean[0].kind, clean[0].error, clean[0].residual])
     rng = np.random.default_rng(2026)
     found = []
     for _ in range(DRAWS):
         noisy = [m * (1 + NOISE * (rng.standard_normal(m.shape) + 1j * rng.standard_normal(m.shape)))
                  for m in measured]
-        best = identify(nominal, case.trim, MUS, noisy, transfer, POINTS, kinds=("lift_slope", "pitch"), fits=1)[0]
+        best = identify(nominal, case.trim, ID_MUS, noisy, transfer, POINTS, kinds=("lift_slope", "pitch"), fits=1)[0]
         found.append((best.blade, best.kind, best.error))
         id_rows.append([f"{NOISE:.0%} noise", best.blade, best.kind, best.error, best.residual])
     write_csv(out / "track_balance_identify.csv", ["measurement", "blade", "kind", "error", "residual"], id_rows)

@@ -491,7 +491,11 @@ def _write_parquet(target: Path, columns: list, rows: list) -> bool:
     try:
         import pyarrow as pa
         import pyarrow.parquet as pq
-    except ImportError:
+    except ModuleNotFoundError:
+        return False
+    except Exception as exc:  # installed but broken, e.g. built for numpy 2 beside numpy 1
+        warnings.warn(f"pyarrow is installed but does not import ({exc}); no Parquet table, only {target.stem}.csv",
+                      stacklevel=2)
         return False
     from .io import atomic_path
     table = pa.table({c: [row.get(c) for row in rows] for c in columns})
