@@ -11,6 +11,9 @@ Two schemes:
   linearisation about the undeflected blade at the mean collective) with the remaining
   nonlinear and time-varying terms evaluated explicitly at the last state: one linear
   solve per step, no iteration;
+* ``implicit_block``: the same Newmark or HHT scheme with its step loop in generated code
+  (:mod:`symrotor.newmark_block`): modified Newton with the effective Jacobian shared by a
+  block of steps and a predictor from the last accelerations; fixed inflow only;
 * ``radau``: Radau IIA of order 5 (:mod:`symrotor.radau`) with its step loop in generated
   code, steps of at most ``step_deg`` that end on a gust's onset and end, output at uniform
   azimuths by quintic Hermite interpolation: the fast route, for a fixed inflow.
@@ -46,10 +49,13 @@ from .harmonics import interpolate
 from .hubloads import fixed_frame, paper_components
 from .inflow import momentum_inflow
 from .newmark import Scheme, newmark_step_update, newton_update
+from .newmark_block import NewmarkBlockOptions, NewmarkIntegrator
 from .radau import RadauIntegrator, RadauOptions, dense_output
 
 #: The integrators of :func:`march`.
-METHODS = ("implicit", "paper", "radau")
+METHODS = ("implicit", "implicit_block", "paper", "radau")
+#: The integrators that hold the inflow fixed (their step loop is generated code).
+FIXED_INFLOW_METHODS = ("implicit_block", "radau")
 #: The inflow during a march: held at its start value, or quasi-static momentum theory.
 INFLOW_MODES = ("fixed", "quasi_static")
 
@@ -143,10 +149,15 @@ class RotorMarch:
 
     def radau(self, options: RadauOptions) -> RadauIntegrator:
         """The Radau integrator of this rotor's blade model (generated once per process and options)."""
-        return _radau_integrator(self.model, self.nb, options, self.compiled, self.announce)
+        return _integrator(RadauIntegrator, self.model, self.nb, options, self.compiled, self.announce)
+
+    def newmark_block(self, scheme: Scheme, options: NewmarkBlockOptions) -> NewmarkIntegrator:
+        """The generated Newmark integrator of this rotor's blade model (once per process and settings)."""
+        return _integrator(NewmarkIntegrator, self.model, self.nb, (scheme, options), self.compiled, self.announce)
 
     def radau_air(self) -> np.ndarray:
-        """The air parameter vector of :func:`symrotor.radau.air_velocity`: steady flight and the gust."""
+        """The air parameter vector of :func:`symrotor.stepblocks.air_velocity` (the generated
+        step loops): steady flight and the gust."""
         case, rotor = self.case, self.rotor
         steady = np.array(steady_flight(case.mu, self.lam)[:3])
         if case.gust is None:
@@ -258,7 +269,7 @@ def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = 
           inflow: float | None = None, inflow_mode: str = "fixed", scheme: Scheme = Scheme(),
           method: str = "implicit", tol: float = 1e-10, max_iter: int = 20, gust_time_offset: float = 0.0,
           progress: Callable[[int, int], None] | None = None, compiled: bool | None = None,
-          radau: RadauOptions = RadauOptions(),
+          radau: RadauOptions = RadauOptions(), newmark_block: NewmarkBlockOptions = NewmarkBlockOptions(),
           announce=None) -> MarchResult:
     """March the rotor for ``revs`` revolutions, with output every ``dpsi_deg`` of azimuth.
 
@@ -281,9 +292,11 @@ def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = 
         after each step).
     scheme : Scheme
     method : str
-        ``"implicit"`` (Newmark or HHT), ``"paper"`` or ``"radau"`` (:data:`METHODS`).
+        ``"implicit"`` (Newmark or HHT, Python step loop), ``"implicit_block"`` (the same,
+        step loop in generated code, fixed inflow), ``"paper"`` or ``"radau"`` (:data:`METHODS`).
     tol, max_iter : float, int
-        Newton tolerance (residual infinity norm) and iteration cap (Newmark, HHT).
+        Newton tolerance (residual infinity norm) and iteration cap (Newmark, HHT in the
+        Python loop).
     gust_time_offset : float
         Time of the march start on the gust's clock, s.
     progress : callable, optional
@@ -294,6 +307,8 @@ def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = 
         structure); default :func:`symrotor.codegen.compile_default`.
     radau : RadauOptions
         Step, corrections and tolerance of the Radau route.
+    newmark_block : NewmarkBlockOptions
+        Corrections, tolerance, predictor of ``implicit_block`` (its step is ``dpsi_deg``).
     announce : callable, optional
         Receives one-line messages about code generation.
 
@@ -310,20 +325,15 @@ def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = 
     InputError
         For a case a march cannot run (:func:`check_march_case`).
     """
-    if inflow is None:
-        raise ValueError("march needs the starting inflow")
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, not {method!r}")
-    if inflow_mode not in INFLOW_MODES:
-        raise ValueError(f"inflow_mode must be one of {INFLOW_MODES}, not {inflow_mode!r}")
+    _check_route(inflow, method, inflow_mode)
     check_march_case(case)
     rm = RotorMarch(case, inflow, inflow_mode, gust_time_offset, compiled, announce)
     q = np.zeros((rm.nb, rm.n)) if start is None else np.array(start[0], float)
     v = np.zeros((rm.nb, rm.n)) if start is None else np.array(start[1], float)
     if method == "radau":
-        if inflow_mode != "fixed":
-            raise ValueError("the Radau route holds the inflow fixed; a quasi-static inflow needs Newmark or HHT")
         return _march_radau(rm, q, v, revs, dpsi_deg, radau, progress)
+    if method == "implicit_block":
+        return _march_block(rm, q, v, revs, dpsi_deg, scheme, newmark_block, progress)
     h = math.radians(dpsi_deg)
     steps = int(round(revs * 2 * np.pi / h))
     lin = _linear_part(rm) if method == "paper" else None
@@ -336,15 +346,29 @@ def march(case: Case, revs: float, dpsi_deg: float = 2.0, start: tuple | None = 
                    interrupted=interrupted)
 
 
-_RADAU: dict = {}
+def _check_route(inflow: float | None, method: str, inflow_mode: str) -> None:
+    """Refuse what :func:`march` cannot run (the ValueErrors it documents)."""
+    if inflow is None:
+        raise ValueError("march needs the starting inflow")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, not {method!r}")
+    if inflow_mode not in INFLOW_MODES:
+        raise ValueError(f"inflow_mode must be one of {INFLOW_MODES}, not {inflow_mode!r}")
+    if method in FIXED_INFLOW_METHODS and inflow_mode != "fixed":
+        raise ValueError(f"the {method} route holds the inflow fixed; a quasi-static inflow needs Newmark or HHT "
+                         "(method 'implicit')")
 
 
-def _radau_integrator(model, n_blades: int, options: RadauOptions, compiled: bool, announce) -> RadauIntegrator:
-    """One integrator per model, blade count, options and code path in a process."""
-    key = (model, n_blades, options, compiled)
-    if key not in _RADAU:
-        _RADAU[key] = RadauIntegrator(model, n_blades, options, compiled, announce)
-    return _RADAU[key]
+_INTEGRATORS: dict = {}
+
+
+def _integrator(kind, model, n_blades: int, settings, compiled: bool, announce):
+    """One generated integrator per kind, model, blade count, settings and code path in a process."""
+    key = (kind, model, n_blades, settings, compiled)
+    if key not in _INTEGRATORS:
+        args = settings if isinstance(settings, tuple) else (settings,)
+        _INTEGRATORS[key] = kind(model, n_blades, *args, compiled=compiled, announce=announce)
+    return _INTEGRATORS[key]
 
 
 def _march_radau(rm: RotorMarch, q, v, revs: float, dpsi_deg: float, options: RadauOptions,
@@ -371,6 +395,25 @@ def _march_radau(rm: RotorMarch, q, v, revs: float, dpsi_deg: float, options: Ra
         histories = {"q": list(qs), "v": list(vs), "a": list(np.zeros_like(qs)), "inflow": [rm.lam] * keep,
                      "iterations": list(record.corrections.max(axis=1)[step_of]) if len(record.corrections) else []}
         return _result(rm, histories, h_out, wall, record.stopped, equilibrium=True, interrupted=record.interrupted)
+
+
+def _march_block(rm: RotorMarch, q, v, revs: float, dpsi_deg: float, scheme: Scheme, options: NewmarkBlockOptions,
+                 progress: Callable[[int, int], None] | None) -> MarchResult:
+    """The generated Newmark route: steps of ``dpsi_deg`` from the start, as the Python loop."""
+    h = math.radians(dpsi_deg)
+    steps = int(round(revs * 2 * np.pi / h))
+    integrator = rm.newmark_block(scheme, options)
+    c = rm.case.controls
+    a0 = rm.initial_acceleration(q, v, 0.0)
+    t0 = time.perf_counter()
+    with interrupts.recorded(terminate=False):  # Ctrl-C ends the march, keeping the steps finished
+        record = integrator.integrate(q, v, a0, 0.0, steps, (c.theta0, c.theta1c, c.theta1s), rm.radau_air(), rm.p,
+                                      rm.phase, progress, time_scale=1.0 / rm.rotor.omega, h=h)
+    wall = time.perf_counter() - t0
+    histories = {"q": list(record.q), "v": list(record.v), "a": list(np.zeros_like(record.q)),
+                 "inflow": [rm.lam] * len(record.q), "iterations": list(record.corrections.max(axis=1))}
+    # The accelerations for the loads are those in equilibrium at each step point (HHT's are not).
+    return _result(rm, histories, h, wall, record.stopped, equilibrium=True, interrupted=record.interrupted)
 
 
 def _step(rm: RotorMarch, state: tuple, tau: float, h: float, scheme: Scheme, lin, tol: float,

@@ -37,11 +37,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from . import interrupts
-from .cases import swashplate_pitch
-from .conventions import MAX_COORDINATE
-from .codegen import cache_key, compiled_function, shared_subexpressions
-from .gust import one_minus_cos
+from .codegen import shared_subexpressions
+from .stepblocks import (N_AIR, BlockIntegrator, BlockRecord, air_velocity, chained, corrected, nan_norm, pitch_law,
+                         state_size, unpack)
 
 #: Radau IIA (s = 3) nodes and coefficients (Hairer & Wanner, Solving ODEs II, table 5.6).
 _S6 = math.sqrt(6.0)
@@ -50,9 +48,6 @@ COEF = np.array([[(88 - 7 * _S6) / 360, (296 - 169 * _S6) / 1800, (-2 + 3 * _S6)
                  [(296 + 169 * _S6) / 1800, (88 + 7 * _S6) / 360, (-2 - 3 * _S6) / 225],
                  [(16 - _S6) / 36, (16 + _S6) / 36, 1 / 9]])
 COEF2 = COEF @ COEF
-
-#: Number of entries of the air parameter vector (see :func:`air_velocity`).
-N_AIR = 9
 
 
 def lagrange_weights(nodes: np.ndarray, x: float) -> np.ndarray:
@@ -63,24 +58,6 @@ def lagrange_weights(nodes: np.ndarray, x: float) -> np.ndarray:
 
 #: The next step's stage accelerations from ``[a_n, A_1, A_2, A_3]`` of the last step.
 EXTRAPOLATION = np.array([lagrange_weights(np.r_[0.0, NODES], 1 + c) for c in NODES])
-
-
-def pitch_law(controls, psi) -> ca.SX:
-    """``[theta, dtheta/dtau, d2theta/dtau2]`` of ``controls = (theta0, theta1c, theta1s)`` at ``psi``."""
-    return ca.vertcat(*swashplate_pitch(controls[0], controls[1], controls[2], psi))
-
-
-def air_velocity(tau, air) -> ca.SX:
-    """The blade Functions' ``flight`` input at ``tau`` from the air parameter vector.
-
-    ``air = [Vx, Vy, Vz, gx, gy, gz, tau0, k, tau_len]``: the steady air velocity at the
-    hub in H over ``Omega R`` (:func:`symrotor.gust.steady_flight`), and a 1 - cos gust
-    (:func:`symrotor.gust.one_minus_cos`) starting at ``tau0``, of circular rate ``k`` per
-    tau and duration ``tau_len``, whose amplitude along its direction in H over ``Omega R``
-    is ``g``. Returns ``[V, dV/dtau]`` (6).
-    """
-    shape, rate = one_minus_cos(tau - air[6], air[7], air[8])
-    return ca.vertcat(air[0:3] + shape * air[3:6], rate * air[3:6])
 
 
 def stage_residual_function(residual: ca.Function) -> ca.Function:
@@ -116,19 +93,6 @@ def newton_matrix_function(jacobians: ca.Function) -> ca.Function:
                        ["q", "v", "a", "tau", "h", "phase", "controls", "air", "p"], ["B"])
 
 
-def _unpack(x: ca.MX, n: int, n_p: int) -> tuple:
-    """Views of the flat state: q, v, [a_n, A_1..A_3], and (tau, h, phase, controls, air, p)."""
-    o = 6 * n
-    return (x[:n], x[n:2 * n], ca.reshape(x[2 * n:o], n, 4),
-            (x[o], x[o + 1], x[o + 2], x[o + 3:o + 6], x[o + 6:o + 6 + N_AIR], x[o + 6 + N_AIR:o + 6 + N_AIR + n_p]))
-
-
-def _norm(res: ca.MX) -> ca.MX:
-    """Infinity norm that stays NaN for a NaN vector (CasADi's max would drop the NaN)."""
-    power = ca.sumsqr(res)
-    return ca.if_else(power == power, ca.norm_inf(res), np.nan)
-
-
 def _one_step(stage: ca.Function, x: ca.MX, inverse: ca.MX, options: "RadauOptions", n: int, n_p: int) -> tuple:
     """Advance the flat state by one step with a given inverse Newton matrix.
 
@@ -136,27 +100,21 @@ def _one_step(stage: ca.Function, x: ca.MX, inverse: ca.MX, options: "RadauOptio
     residual is above the tolerance: in generated code the test is a branch, so a
     converged step costs no more residuals.
     """
-    q, v, hist, common = _unpack(x, n, n_p)
+    q, v, hist, common = unpack(x, n, 4, n_p)
     tau, h = common[0], common[1]
     acc = ca.mtimes(hist, ca.DM(EXTRAPOLATION.T))
     res = stage(q, v, acc, *common)
-    a_sym, r_sym, x_sym = ca.MX.sym("A", n, 3), ca.MX.sym("r", 3 * n), ca.MX.sym("X", x.shape[0])
-    inv_sym = ca.MX.sym("inverse", 3 * n, 3 * n)
-    xq, xv, _, xc = _unpack(x_sym, n, n_p)
-    new = a_sym - ca.reshape(ca.mtimes(inv_sym, r_sym), n, 3)
-    correct = ca.Function("radau_correction", [a_sym, r_sym, inv_sym, x_sym],
-                          [ca.vertcat(ca.vec(new), stage(xq, xv, new, *xc)), 1])
-    keep = ca.Function("radau_converged", [a_sym, r_sym, inv_sym, x_sym], [ca.vertcat(ca.vec(a_sym), r_sym), 0])
-    count = 0
-    for _ in range(options.corrections):
-        out, used = ca.Function.if_else("radau_iteration", correct, keep)(_norm(res) >= options.tol, acc, res,
-                                                                             inverse, x)
-        acc, res = ca.reshape(out[:3 * n], n, 3), out[3 * n:]
-        count += used
+
+    def correction(a_sym, r_sym, inv_sym, x_sym):
+        xq, xv, _, xc = unpack(x_sym, n, 4, n_p)
+        new = a_sym - ca.reshape(ca.mtimes(inv_sym, r_sym), n, 3)
+        return new, stage(xq, xv, new, *xc)
+
+    acc, res, count = corrected("radau", correction, acc, res, inverse, x, options.corrections, options.tol)
     vs = ca.horzcat(*[v + h * ca.mtimes(acc, ca.DM(COEF[i])) for i in range(3)])
     qs = ca.horzcat(*[q + NODES[i] * h * v + h * h * ca.mtimes(acc, ca.DM(COEF2[i])) for i in range(3)])
     x_next = ca.vertcat(qs[:, 2], vs[:, 2], ca.vec(ca.horzcat(acc[:, 2], acc)), tau + h, x[6 * n + 1:])
-    return x_next, ca.vertcat(_norm(res), count, ca.vec(qs), ca.vec(vs))
+    return x_next, ca.vertcat(nan_norm(res), count, ca.vec(qs), ca.vec(vs))
 
 
 def step_function(stage: ca.Function, newton: ca.Function, options: "RadauOptions") -> ca.Function:
@@ -171,8 +129,8 @@ def step_function(stage: ca.Function, newton: ca.Function, options: "RadauOption
     per step.
     """
     n, n_p = stage.size1_in(0), stage.size1_in(8)
-    x0 = ca.MX.sym("X", 6 * n + 6 + N_AIR + n_p)
-    q, v, hist, common = _unpack(x0, n, n_p)
+    x0 = ca.MX.sym("X", state_size(n, 4, n_p))
+    q, v, hist, common = unpack(x0, n, 4, n_p)
     lu = ca.Linsol("radau_newton", "qr", ca.Sparsity.dense(3 * n, 3 * n))
     # The Newton matrix at the predicted middle stage (c2 = 0.64): the stage equations span
     # the step, and their Jacobian at its middle converges the corrections faster than at its start.
@@ -182,11 +140,7 @@ def step_function(stage: ca.Function, newton: ca.Function, options: "RadauOption
     v_mid = v + h * ca.mtimes(acc0, ca.DM(COEF[mid]))
     q_mid = q + NODES[mid] * h * v + h * h * ca.mtimes(acc0, ca.DM(COEF2[mid]))
     inverse = lu.solve(newton(q_mid, v_mid, acc0[:, mid], tau + NODES[mid] * h, *common[1:]), ca.DM.eye(3 * n))
-    x, infos = x0, []
-    for _ in range(options.jacobian_every):
-        x, info = _one_step(stage, x, inverse, options, n, n_p)
-        infos.append(info)
-    return ca.Function("radau_step", [x0], [x, ca.horzcat(*infos)], ["X"], ["X_next", "info"])
+    return chained("radau_step", x0, lambda x: _one_step(stage, x, inverse, options, n, n_p), options.jacobian_every)
 
 
 @dataclass(frozen=True)
@@ -225,37 +179,9 @@ class RadauOptions:
             raise ValueError("steps_per_call must be a multiple of jacobian_every")
 
 
-@dataclass
-class RadauRecord:
-    """What a Radau integration computed, at its step points.
-
-    Attributes
-    ----------
-    tau : numpy.ndarray
-        Nondimensional time of each step point (n_steps + 1).
-    q, v : numpy.ndarray
-        (n_steps + 1, n_blades, n) coordinates and rates per tau.
-    residual : numpy.ndarray
-        (n_steps, n_blades) stage residual after the corrections.
-    corrections : numpy.ndarray
-        (n_steps, n_blades) simplified-Newton corrections each step took.
-    stopped : str or None
-        Why the integration stopped early, None if it completed.
-    interrupted : bool
-        Whether it stopped on Ctrl-C or SIGTERM (the blocks of steps finished are kept).
-    """
-
-    tau: np.ndarray
-    q: np.ndarray
-    v: np.ndarray
-    residual: np.ndarray
-    corrections: np.ndarray
-    stopped: str | None = None
-    interrupted: bool = False
-
-
-class RadauIntegrator:
-    """The generated block of Radau steps for all blades of one blade model.
+class RadauIntegrator(BlockIntegrator):
+    """The generated block of Radau steps for all blades of one blade model
+    (:class:`symrotor.stepblocks.BlockIntegrator` runs it).
 
     Parameters
     ----------
@@ -269,170 +195,16 @@ class RadauIntegrator:
         Receives one-line progress messages (code generation).
     """
 
+    label, measure, history, stages = "Radau", "stage residual", 4, 3
+
     def __init__(self, model, n_blades: int, options: RadauOptions = RadauOptions(), compiled: bool = True,
                  announce=None) -> None:
         self.options, self.nb, self.n = options, n_blades, model.disc.n_dof
         stage = stage_residual_function(shared_subexpressions(model.residual))
         newton = newton_matrix_function(shared_subexpressions(model.jacobians))
-        step = step_function(stage, newton, options)
-        block = step.mapaccum("radau_block", options.steps_per_call // options.jacobian_every).map(n_blades)
-        self.info = {"library": None, "cached": False, "generate_s": 0.0, "compile_s": 0.0}
-        if compiled:
-            key = cache_key("radau-block", model.disc, type(model).__name__, n_blades, options.corrections,
-                            options.jacobian_every, options.steps_per_call, options.tol)
-            block, self.info = compiled_function(block, key, announce)
-        self.block = block
-
-    def integrate(self, q0: np.ndarray, v0: np.ndarray, a0: np.ndarray, tau0: float, n_steps: int,
-                  controls, air: np.ndarray, params: np.ndarray, phases: np.ndarray,
-                  progress=None, time_scale: float = 1.0, h: float | None = None,
-                  count: tuple[int, int] | None = None) -> RadauRecord:
-        """March every blade ``n_steps`` steps from ``tau0``.
-
-        Parameters
-        ----------
-        q0, v0, a0 : numpy.ndarray
-            (n_blades, n) start state and its accelerations.
-        controls : sequence
-            ``(theta0, theta1c, theta1s)``, rad.
-        air : numpy.ndarray
-            Air parameter vector (:func:`air_velocity`).
-        params : numpy.ndarray
-            (n_p, n_blades) blade parameters.
-        phases : numpy.ndarray
-            Azimuth of each blade at tau = 0 relative to blade 1, rad.
-        progress : callable, optional
-            ``progress(done, total)`` after every call.
-        time_scale : float
-            Seconds per unit tau, for the message of a step that fails.
-        h : float, optional
-            Step in tau; default ``options.step_deg``.
-        count : tuple of int, optional
-            ``(steps before, steps in all)`` of a march this integration is part of, so that
-            a message names the step of the whole march; default ``(0, n_steps)``.
-
-        Returns
-        -------
-        RadauRecord
-            On a step that fails, or on Ctrl-C or SIGTERM (between two generated blocks of
-            steps), with the steps finished before and why it stopped.
-        """
-        opt, nb = self.options, self.nb
-        h = math.radians(opt.step_deg) if h is None else h
-        per = opt.steps_per_call
-        x = np.stack([np.concatenate([q0[m], v0[m], np.tile(a0[m], 4), [tau0, h, phases[m]], controls, air,
-                                      params[:, m]]) for m in range(nb)], axis=1)
-        before, total = count or (0, n_steps)
-        out = {"q": [q0[None]], "v": [v0[None]], "residual": [], "corrections": []}
-        stopped, done, interrupted = None, 0, False
-        last = [m * (per // opt.jacobian_every) + per // opt.jacobian_every - 1 for m in range(nb)]
-        while done < n_steps and stopped is None:
-            try:
-                xs, info = (np.asarray(o) for o in self.block(x))
-                with interrupts.deferred():  # a block of steps is recorded whole or not at all
-                    take = min(per, n_steps - done)
-                    stopped = self._record(info, take, done, (before, total), (tau0, h, time_scale), out)
-                    done += take
-                    x = xs[:, last]
-                if progress and stopped is None:
-                    progress(done, n_steps)
-            except (KeyboardInterrupt, Exception) as exc:  # CasADi's or NumPy's error for a signal in their code
-                if not interrupts.caused(exc):
-                    raise
-                finished = sum(len(r) for r in out["residual"])
-                stopped = (f"interrupted at t = {(tau0 + finished * h) * time_scale:.4f} s "
-                           f"(after step {before + finished} of {total})")
-                interrupted = True
-        empty = {"residual": (0, nb), "corrections": (0, nb)}
-        arrays = {k: np.concatenate(v) if v else np.zeros(empty[k]) for k, v in out.items()}
-        nstep = len(arrays["residual"])
-        return RadauRecord(tau=tau0 + h * np.arange(nstep + 1), stopped=stopped, interrupted=interrupted, **arrays)
-
-    def _record(self, info: np.ndarray, take: int, first: int, numbering: tuple[int, int], clock: tuple,
-                out: dict) -> str | None:
-        """Append the first ``take`` steps of a block's ``info`` (its first step is this
-        integration's ``first``) to ``out`` up to a step that failed, and say why it failed:
-        the step of the march (``numbering = (steps before this integration, steps in all)``)
-        and its time (``clock = (tau0, h, seconds per tau)``).
-
-        The steps are checked at once (NumPy over the block) rather than one by one: the
-        check runs for every 30 steps of the fastest route."""
-        opt, nb, n = self.options, self.nb, self.n
-        tau0, h, time_scale = clock
-        info = info.reshape(info.shape[0], nb, opt.steps_per_call)[:, :, :take]  # rows, blade, step
-        r, used = info[0].T, info[1].T  # (step, blade)
-        stq = info[2:2 + 3 * n].reshape(n, 3, nb, take, order="F").transpose(3, 2, 0, 1)
-        stv = info[2 + 3 * n:2 + 6 * n].reshape(n, 3, nb, take, order="F").transpose(3, 2, 0, 1)
-        finite = np.isfinite(r) & np.all(np.isfinite(stq), axis=(2, 3))
-        bounded = finite & np.all(np.abs(stq) <= MAX_COORDINATE, axis=(2, 3))
-        bad = ~bounded | (r > opt.tol)
-        good = int(np.argmax(bad.any(axis=1))) if bad.any() else take
-        for key, value in zip(("residual", "corrections", "q", "v"), (r, used, stq[:, :, :, 2], stv[:, :, :, 2])):
-            out[key].append(value[:good])
-        if good == take:
-            return None
-        m = int(np.argmax(bad[good]))
-        step = first + good + 1
-        before, total = numbering
-        where = f"Radau step {before + step} of {total} (t = {(tau0 + step * h) * time_scale:.4f} s)"
-        if not finite[good, m]:
-            return f"{where}: non-finite state of blade {m + 1}"
-        if not bounded[good, m]:
-            return f"{where}: diverged state of blade {m + 1} (a coordinate beyond {MAX_COORDINATE:g})"
-        return (f"{where} did not converge: stage residual {r[good, m]:.3e} of blade {m + 1} after "
-                f"{opt.corrections} corrections (accepted: {opt.tol:g})")
-
-
-    def integrate_to(self, q0: np.ndarray, v0: np.ndarray, tau0: float, tau_end: float, breakpoints,
-                     acceleration, controls, air: np.ndarray, params: np.ndarray, phases: np.ndarray,
-                     progress=None, time_scale: float = 1.0) -> RadauRecord:
-        """March every blade from ``tau0`` to ``tau_end`` with step points on ``breakpoints``.
-
-        Between consecutive breakpoints (times where the forcing is not smooth: a gust's
-        onset and end) the steps are equal and at most ``options.step_deg``. A step across
-        a kink of the forcing would lose the method's order there (local error O(h^2) for
-        a jump in the forcing's slope), a one-off error that excites every frequency; on
-        the breakpoints the steps keep their order.
-
-        Parameters
-        ----------
-        q0, v0 : numpy.ndarray
-            (n_blades, n) start state.
-        tau0, tau_end : float
-            Start and end, nondimensional time.
-        breakpoints : iterable of float
-            Times where a step must end; those outside ``(tau0, tau_end)`` are ignored.
-        acceleration : callable
-            ``acceleration(q, v, tau) -> a`` (n_blades, n), the accelerations in equilibrium.
-        controls, air, params, phases, progress, time_scale
-            As for :meth:`integrate`.
-        """
-        h_max = math.radians(self.options.step_deg)
-        edges = [tau0, *sorted(b for b in breakpoints if tau0 + 1e-9 < b < tau_end - 1e-9), tau_end]
-        counts = [max(1, math.ceil((b - a) / h_max - 1e-9)) for a, b in zip(edges[:-1], edges[1:])]
-        total, done, records = sum(counts), 0, []
-        q, v = q0, v0
-        for (a, b), count in zip(zip(edges[:-1], edges[1:]), counts):
-            bar = (lambda k, _, base=done: progress(base + k, total)) if progress else None
-            rec = self.integrate(q, v, acceleration(q, v, a), a, count, controls, air, params, phases, bar,
-                                 time_scale, h=(b - a) / count, count=(done, total))
-            records.append(rec)
-            done += count
-            if rec.stopped is not None:
-                break
-            q, v = rec.q[-1], rec.v[-1]
-        return join_records(records)
-
-
-def join_records(records: list[RadauRecord]) -> RadauRecord:
-    """One record of consecutive integrations (each starts where the last ended)."""
-    first = records[0]
-    return RadauRecord(tau=np.concatenate([first.tau[:1]] + [r.tau[1:] for r in records]),
-                       q=np.concatenate([first.q[:1]] + [r.q[1:] for r in records]),
-                       v=np.concatenate([first.v[:1]] + [r.v[1:] for r in records]),
-                       residual=np.concatenate([r.residual for r in records]),
-                       corrections=np.concatenate([r.corrections for r in records]),
-                       stopped=records[-1].stopped, interrupted=records[-1].interrupted)
+        # The step enters the code as an input: a new step size needs no new code.
+        self.generate(step_function(stage, newton, options), "radau_block", compiled, announce, model,
+                      options.corrections, options.tol)
 
 
 def hermite_weights(s: float) -> np.ndarray:
@@ -447,7 +219,7 @@ def hermite_weights(s: float) -> np.ndarray:
     return np.array([value, slope])
 
 
-def dense_output(record: RadauRecord, a: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def dense_output(record: BlockRecord, a: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Coordinates and rates at the times ``tau`` (within the record's span).
 
     In each step the output is the quintic Hermite interpolant of the coordinates, rates

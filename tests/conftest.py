@@ -70,6 +70,19 @@ def make_case(raw_rotor, mu=0.1, shaft_deg=0.0, controls_deg=(8.0, 0.0, 0.0), in
                 gust=gust, harmonics=harmonics, tolerance=1e-11)
 
 
+def assert_on_the_periodic_orbit(res, per, samples_per_rev: int) -> None:
+    """The mean and 4/rev hub loads of a march's last revolution equal the periodic
+    (time-spectral) solution's to 0.5 % (of the larger harmonic where one is near zero)."""
+    from symrotor.harmonics import complex_harmonics
+
+    ref = per.hub_harmonics()
+    for key in ("T", "H", "Mx", "My"):
+        got = complex_harmonics(res.hub[key][-samples_per_rev - 1:-1], 8)
+        scale = np.max(np.abs(ref[key][[0, 4]]))
+        for n in (0, 4):
+            assert abs(got[n] - ref[key][n]) < 5e-3 * max(abs(ref[key][n]), 0.05 * scale), (key, n)
+
+
 SMALL_MODEL = {"flap_modes": 2, "lag_modes": 2, "torsion_modes": 1, "n_gauss": 10}
 
 

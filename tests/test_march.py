@@ -11,7 +11,7 @@ from symrotor.march import RotorMarch, march, periodic_start
 from symrotor.newmark import Scheme, newmark_step
 from symrotor.response import solve_periodic
 
-from conftest import SMALL_MODEL, make_case, rotor_raw
+from conftest import SMALL_MODEL, assert_on_the_periodic_orbit, make_case, rotor_raw
 
 
 def _oscillator(w=2.0, nonlinear=0.0):
@@ -132,13 +132,7 @@ def test_march_from_the_periodic_state_stays_on_it():
     per = solve_periodic(case)
     res = march(case, 11, 1.0, start=periodic_start(per), inflow=per.inflow)
     assert res.stopped is None
-    steps = 360
-    ref = per.hub_harmonics()
-    for key in ("T", "H", "Mx", "My"):
-        got = complex_harmonics(res.hub[key][-steps - 1:-1], 8)
-        scale = np.max(np.abs(ref[key][[0, 4]]))
-        for n in (0, 4):
-            assert abs(got[n] - ref[key][n]) < 5e-3 * max(abs(ref[key][n]), 0.05 * scale), (key, n)
+    assert_on_the_periodic_orbit(res, per, 360)
 
 
 def test_failed_step_stops_the_march_and_keeps_what_it_computed():

@@ -7,12 +7,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from symrotor.harmonics import complex_harmonics
 from symrotor.march import march, periodic_start
 from symrotor.radau import COEF, NODES, RadauIntegrator, RadauOptions, dense_output, hermite_weights
 from symrotor.response import solve_periodic
 
-from conftest import SMALL_MODEL, make_case, rotor_raw
+from conftest import SMALL_MODEL, assert_on_the_periodic_orbit, make_case, rotor_raw
 
 
 class _Oscillator:
@@ -151,12 +150,7 @@ def test_periodic_start_stays_on_the_periodic_orbit():
     per = solve_periodic(case)
     res = march(case, 11, 2.0, start=periodic_start(per), inflow=per.inflow, method="radau")
     assert res.stopped is None and len(res.t) == 11 * 180 + 1
-    ref = per.hub_harmonics()
-    for key in ("T", "H", "Mx", "My"):
-        got = complex_harmonics(res.hub[key][-181:-1], 8)
-        scale = np.max(np.abs(ref[key][[0, 4]]))
-        for n in (0, 4):
-            assert abs(got[n] - ref[key][n]) < 5e-3 * max(abs(ref[key][n]), 0.05 * scale), (key, n)
+    assert_on_the_periodic_orbit(res, per, 180)
 
 
 def test_a_step_that_fails_stops_the_march_and_says_when():
