@@ -62,6 +62,15 @@ def march_through_gust(gust_case: str, trim_case: str, dpsi_deg: float | None = 
     return sim.start.case, sim.result
 
 
+def radau_options(spec: str):
+    """The Radau route's options from ``"STEP"`` or ``"STEP:J"`` (deg of azimuth; steps that share
+    a Newton matrix), the rest default: the ``--radau-steps`` of the studies that compare steps."""
+    from symrotor.radau import RadauOptions
+
+    step, _, every = spec.partition(":")
+    return RadauOptions(step_deg=float(step), jacobian_every=int(every or RadauOptions().jacobian_every))
+
+
 def out_directory(text: str) -> Path:
     """The argparse ``type`` of a study's ``--out``: the directory, checked before the study
     computes anything (:func:`symrotor.io.check_output`), so that a bad path is one line and

@@ -11,8 +11,9 @@ For each route: the largest and the median distance from the reference, in decad
 the lines above 1e-3 of the largest, and the amplitudes at four weak lines. (The speed of
 the routes is measured in studies/benchmarks/march_benchmark.py.)
 
-Run: ``python studies/radau_tolerance.py [--out DIR]`` (about two minutes once the code is
-compiled); writes ``radau_tolerance.csv`` (the spectra), ``radau_tolerance_summary.csv``
+Run: ``python studies/radau_tolerance.py [--out DIR] [--radau-steps DEG[:J] ...]`` (about
+two minutes once the code is compiled; ``--radau-steps`` adds the Radau route at those
+steps, at the default tolerance); writes ``radau_tolerance.csv`` (the spectra), ``radau_tolerance_summary.csv``
 and ``radau_tolerance.png``.
 """
 
@@ -27,8 +28,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from common import MODELS, march_through_gust, markdown_table, out_directory, write_csv  # noqa: E402
+from common import MODELS, march_through_gust, markdown_table, out_directory, radau_options, write_csv  # noqa: E402
 from symrotor.io import save_figure  # noqa: E402
+from symrotor.newmark_block import NewmarkBlockOptions  # noqa: E402
 from symrotor.radau import RadauOptions  # noqa: E402
 from symrotor.vibration import transfer_for, transient_vibration  # noqa: E402
 
@@ -38,6 +40,9 @@ REFERENCE = "Newmark 0.5 deg"
 ROUTES = {
     REFERENCE: (0.5, {"method": "implicit"}),
     "Newmark 2 deg": (2.0, {"method": "implicit"}),
+    "Newmark 2 deg, generated step loop": (2.0, {"method": "implicit_block"}),
+    "Newmark 2 deg, generated step loop, tol 1e-8": (2.0, {"method": "implicit_block",
+                                                           "newmark_block": NewmarkBlockOptions(tol=1e-8)}),
     "Radau 24 deg, tol 1e-6": (2.0, {"method": "radau", "radau": RadauOptions(corrections=5, tol=1e-6)}),
     "Radau 24 deg, tol 1e-7": (2.0, {"method": "radau", "radau": RadauOptions(corrections=6, tol=1e-7)}),
     "Radau 24 deg, tol 1e-8 (default)": (2.0, {"method": "radau"}),
@@ -63,9 +68,16 @@ def port_spectrum(cabin, t: np.ndarray, hub: dict, samples: int) -> tuple[np.nda
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out", type=out_directory)
-    out = Path(ap.parse_args().out)
+    ap.add_argument("--radau-steps", nargs="*", default=[], metavar="DEG[:J]",
+                    help="also the Radau route with these steps, deg, each optionally with the steps that share "
+                         "a Newton matrix (36:1); default tolerance")
+    args = ap.parse_args()
+    out = Path(args.out)
+    extra = [radau_options(spec) for spec in args.radau_steps]
+    routes = ROUTES | {f"Radau {o.step_deg:g} deg, matrix every {o.jacobian_every}, tol {o.tol:g}":
+                       (2.0, {"method": "radau", "radau": o}) for o in extra}
     cabin = transfer_for(MODELS / "fuselage_truss.toml", ["port"], zeta=0.0)
-    records = {label: hub_record(dpsi, options) for label, (dpsi, options) in ROUTES.items()}
+    records = {label: hub_record(dpsi, options) for label, (dpsi, options) in routes.items()}
     # One record length for all: a march's duration is not a whole number of fine steps, so
     # the routes' sample counts differ by one or two, which would move every spectral line.
     samples = min(len(t) for t, _ in records.values()) - 1

@@ -27,7 +27,8 @@ Rotor and flight
 Analyses
     :mod:`~symrotor.modes` (rotating modes, fan diagrams), :mod:`~symrotor.response`
     (periodic response), :mod:`~symrotor.trim` (periodic trim), :mod:`~symrotor.stability`
-    (Floquet), :mod:`~symrotor.newmark`, :mod:`~symrotor.radau` and :mod:`~symrotor.march` (time marching),
+    (Floquet), :mod:`~symrotor.newmark`, :mod:`~symrotor.stepblocks` (step loops in generated
+    code), :mod:`~symrotor.newmark_block`, :mod:`~symrotor.radau` and :mod:`~symrotor.march` (time marching),
     :mod:`~symrotor.simulation` (where a march starts).
 Fuselage and cabin
     :mod:`symrotor.fe` (:mod:`~symrotor.fe.beam`, :mod:`~symrotor.fe.truss`,

@@ -3,7 +3,7 @@
 Every blade carries its own state; one mapped, generated Function serves all blades in
 each Newton iteration: residual, exact effective Jacobian, linear solve and the residual at
 the new iterate (:func:`symrotor.newmark.newton_update`), so a converged step is one call.
-Two schemes:
+The schemes:
 
 * ``implicit`` (default): Newmark or HHT on the full nonlinear residual with the exact
   effective Jacobian;

@@ -21,17 +21,21 @@ after every step, which the Python loop provides.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import casadi as ca
+import numpy as np
 
 from .codegen import shared_subexpressions
 from .newmark import Scheme, newmark_relations
 from .stepblocks import (N_AIR, BlockIntegrator, air_velocity, chained, corrected, nan_norm, pitch_law, state_size,
                          unpack)
 
-#: Steps of acceleration history in the state (the predictor extrapolates at most a parabola).
-HISTORY = 3
+#: Largest degree of the predictor's polynomial through the last accelerations.
+MAX_PREDICTOR = 4
+#: Steps of acceleration history in the state.
+HISTORY = MAX_PREDICTOR + 1
 
 
 @dataclass(frozen=True)
@@ -54,25 +58,34 @@ class NewmarkBlockOptions:
         ``jacobian_every``).
     predictor : int
         Degree of the polynomial through the last accelerations that predicts the next
-        (0: constant acceleration, as the Python loop; 1 or 2).
+        (0: constant acceleration, the Python loop's start; at most :data:`MAX_PREDICTOR`).
+        Each degree divides the predictor's residual by about 15 at 2 deg on the
+        periodic orbit of the paper's rotor at mu = 0.15 (1.2e-4 at degree 0, 4.7e-9 at
+        degree 4): one correction with an effective Jacobian up to 30 steps old (it
+        divides the residual by 700 or more) then meets 1e-10.
     """
 
     step_deg: float = 2.0
     corrections: int = 6
-    jacobian_every: int = 15
+    jacobian_every: int = 30
     tol: float = 1e-10
     steps_per_call: int = 90
-    predictor: int = 2
+    predictor: int = MAX_PREDICTOR
 
     def __post_init__(self) -> None:
         if self.steps_per_call % self.jacobian_every:
             raise ValueError("steps_per_call must be a multiple of jacobian_every")
-        if self.predictor not in (0, 1, 2):
-            raise ValueError("predictor must be 0, 1 or 2")
+        if self.predictor not in range(MAX_PREDICTOR + 1):
+            raise ValueError(f"predictor must be an integer from 0 to {MAX_PREDICTOR}")
 
 
-#: Weights of ``[a_n, a_{n-1}, a_{n-2}]`` extrapolating ``a_{n+1}`` at equal steps, by degree.
-EXTRAPOLATION = {0: (1.0, 0.0, 0.0), 1: (2.0, -1.0, 0.0), 2: (3.0, -3.0, 1.0)}
+def extrapolation(degree: int) -> np.ndarray:
+    """Weights of ``[a_n, a_{n-1}, ...]`` (HISTORY) that extrapolate ``a_{n+1}`` at equal steps
+    with the polynomial of ``degree`` through the last ``degree + 1``: the ``degree + 1``-th
+    difference of the sequence set to zero, ``w_i = (-1)^i C(degree + 1, i + 1)``."""
+    w = np.zeros(HISTORY)
+    w[:degree + 1] = [(-1) ** i * math.comb(degree + 1, i + 1) for i in range(degree + 1)]
+    return w
 
 
 def _inputs(tau, h, phase, controls, air, scheme: Scheme) -> tuple:
@@ -113,7 +126,7 @@ def _predicted(x: ca.MX, n: int, n_p: int, scheme: Scheme, degree: int) -> ca.MX
     """``q_{n+1}`` of the flat state's step with the extrapolated acceleration."""
     q, v, hist, common = unpack(x, n, HISTORY, n_p)
     h, b = common[1], scheme.beta
-    a_next = ca.mtimes(hist, ca.DM(EXTRAPOLATION[degree]))
+    a_next = ca.mtimes(hist, ca.DM(extrapolation(degree)))
     return q + h * v + h * h * ((0.5 - b) * hist[:, 0] + b * a_next)
 
 
@@ -132,8 +145,7 @@ def _one_step(residual: ca.Function, x: ca.MX, inverse: ca.MX, options: NewmarkB
     q_new, res, count = corrected("newmark", correction, q_new, res, inverse, x, options.corrections, options.tol)
     v_new, a_new, _, _ = newmark_relations(q_new, q, v, hist[:, 0], (common[1], scheme.beta, scheme.gamma,
                                                                          scheme.alpha))
-    x_next = ca.vertcat(q_new, v_new, a_new, hist[:, 0], hist[:, 1], common[0] + common[1],
-                        x[(2 + HISTORY) * n + 1:])
+    x_next = ca.vertcat(q_new, v_new, a_new, ca.vec(hist[:, :-1]), common[0] + common[1], x[(2 + HISTORY) * n + 1:])
     return x_next, ca.vertcat(nan_norm(res), count, q_new, v_new)
 
 
@@ -141,7 +153,7 @@ def step_function(residual: ca.Function, matrix: ca.Function, options: NewmarkBl
                   scheme: Scheme) -> ca.Function:
     """``jacobian_every`` Newmark steps of one blade as an MX Function of a flat state (for ``mapaccum``).
 
-    State ``X = [q, v, a_n, a_{n-1}, a_{n-2}, tau, h, phase, controls, air, p]``
+    State ``X = [q, v, a_n, ..., a_{n-4}, tau, h, phase, controls, air, p]``
     (:func:`symrotor.stepblocks.unpack`); the effective Jacobian is built at the first
     step's predicted state, factorised and used for all ``jacobian_every`` steps; ``info``
     has one column per step: residual after the corrections, corrections, ``q`` and ``v``

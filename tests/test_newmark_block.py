@@ -24,7 +24,7 @@ def test_generated_steps_are_the_python_loop_steps(periodic_small, scheme):
     # Both routes solve the same step equations, to the same residual tolerance (1e-10): the
     # Python loop by exact Newton from constant acceleration, the generated loop by modified
     # Newton from extrapolated accelerations. Their states agree to the solution's
-    # sensitivity to that residual, measured 4e-10 over one revolution (1e-8 allowed: a
+    # sensitivity to that residual, measured 1.4e-10 over two revolutions (1e-8 allowed: a
     # wrong pitch, air velocity or time in the generated residual gives 1e-4 and more).
     case, per = periodic_small
     start = periodic_start(per)
@@ -51,14 +51,16 @@ def test_a_gust_enters_the_generated_steps_as_the_python_loop(periodic_small):
 
 
 def test_one_correction_per_step_on_the_periodic_orbit(periodic_small):
-    # The predictor extrapolates the last three accelerations (a parabola): near the orbit
-    # most steps need one correction; constant acceleration (the Python loop's start) needs more.
+    # The predictor extrapolates the last five accelerations (degree 4): on the orbit the
+    # step starts a few 1e-9 from the solution and one correction meets 1e-10 (measured
+    # 1.008 per step over two revolutions, the three above it at the start, where the history
+    # is the start's acceleration repeated); constant acceleration needs 2.3.
     case, per = periodic_small
     start = periodic_start(per)
-    runs = {d: march(case, 1, 2.0, start=start, inflow=per.inflow, method="implicit_block",
-                     newmark_block=NewmarkBlockOptions(predictor=d)) for d in (0, 2)}
-    assert np.mean(runs[2].newton_iterations) < 2.0
-    assert np.mean(runs[0].newton_iterations) > np.mean(runs[2].newton_iterations) + 0.3
+    runs = {d: march(case, 2, 2.0, start=start, inflow=per.inflow, method="implicit_block",
+                     newmark_block=NewmarkBlockOptions(predictor=d)) for d in (0, 4)}
+    assert np.mean(runs[4].newton_iterations) < 1.05 and np.all(runs[4].newton_iterations[10:] == 1)
+    assert np.mean(runs[0].newton_iterations) > 2.0
 
 
 def test_periodic_start_stays_on_the_periodic_orbit(periodic_small):
@@ -81,7 +83,7 @@ def test_a_step_that_fails_stops_the_march_and_says_when():
 def test_a_step_that_fails_later_keeps_the_steps_before():
     # From rest the blades accelerate fast: with one effective Jacobian frozen over 90 steps
     # and two corrections per step, the first steps converge and a later one (measured:
-    # step 21) cannot. The march stops there, keeps the steps before it and names its time.
+    # step 62) cannot. The march stops there, keeps the steps before it and names its time.
     case = make_case(rotor_raw(model=SMALL_MODEL), mu=0.1, harmonics=2)
     res = march(case, 1, 2.0, inflow=0.04, method="implicit_block",
                 newmark_block=NewmarkBlockOptions(corrections=2, jacobian_every=90))

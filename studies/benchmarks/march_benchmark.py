@@ -5,7 +5,10 @@ blade 1 checked at every 2 deg sample against a converged reference (Newmark at 
 and the 4/rev in-plane hub force against the time-spectral solution:
 
 * the default route of ``symrotor simulate``: Radau IIA in generated code (symrotor/radau.py);
-* Newmark at 2 deg, compiled, on the lean model;
+* Radau at other steps (``--radau-steps``), same code (the step is an input of it);
+* Newmark at 2 deg with its step loop in generated code (symrotor/newmark_block.py:
+  modified Newton, effective Jacobian shared by a block of steps), compiled, lean model;
+* Newmark at 2 deg, compiled, on the lean model (Python step loop);
 * Newmark at 2 deg on CasADi's virtual machine, lean model;
 * the march before issue 11: Newmark at 2 deg, compiled, on the exact-kinematics model;
 * SciPy's Radau (solve_ivp) on the same equations with their exact Jacobian, at the
@@ -17,7 +20,7 @@ happen before the clock starts (the first run of a cold cache compiles for a few
 Also printed: operations per blade of the residual and of one Newton update, lean against
 the reference forms.
 
-Run: ``python studies/benchmarks/march_benchmark.py [--revs R]``.
+Run: ``python studies/benchmarks/march_benchmark.py [--revs R] [--radau-steps DEG[:J] ...] [--newmark-tols TOL ...] [--lean-only]``.
 """
 
 from __future__ import annotations
@@ -34,7 +37,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from common import CASES  # noqa: E402
+from common import CASES, radau_options  # noqa: E402
 from symrotor.blade import BladeModel  # noqa: E402
 from symrotor.cases import load_case  # noqa: E402
 from symrotor.codegen import shared_subexpressions  # noqa: E402
@@ -42,6 +45,8 @@ from symrotor.harmonics import complex_harmonics  # noqa: E402
 from symrotor.march import RotorMarch, march, periodic_start  # noqa: E402
 from symrotor.models import build_blade_model  # noqa: E402
 from symrotor.newmark import newton_update  # noqa: E402
+from symrotor.newmark_block import NewmarkBlockOptions  # noqa: E402
+from symrotor.radau import RadauOptions  # noqa: E402
 from symrotor.response import solve_periodic  # noqa: E402
 from symrotor.trim import solve_trim  # noqa: E402
 
@@ -106,10 +111,36 @@ def four_per_rev_error(res, per) -> float:
     return abs(complex_harmonics(res.hub["H"][-181:-1], 8)[4] - ref) / abs(ref)
 
 
+def scipy_comparison(case, start, lam: float, revs: float, disc, ref_tip: np.ndarray, radau_err: float,
+                     radau_wall: float, sim: float) -> None:
+    """SciPy's Radau at tightening tolerances until its tip flap is as accurate as the default
+    route's; prints each and the default route's share of its wall time."""
+    rm = RotorMarch(case, lam, compiled=True)
+    rm.jac, rm.residual_mass  # noqa: B018 - load the compiled Functions before the clock starts
+    samples = np.arange(int(round(revs * 180)) + 1) * math.radians(2)
+    for rtol in (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6):
+        runs = [scipy_radau(rm, start, revs, rtol, samples) for _ in range(3)]
+        q, wall, nfev, njev = min(runs, key=lambda r: r[1])
+        err = float(np.max(np.abs(tip(q[:, 0], disc) - ref_tip)))
+        print(f"SciPy Radau rtol {rtol:.0e}: {sim / wall:6.2f} x real time, {nfev} right-hand sides, {njev} Jacobians, "
+              f"tip error {err:.2e}")
+        if err <= radau_err:
+            print(f"at the same tip accuracy the default route takes {radau_wall / wall:.3f} of SciPy Radau's wall time")
+            break
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--revs", type=float, default=2.0)
-    revs = ap.parse_args().revs
+    ap.add_argument("--radau-steps", nargs="*", default=[], metavar="DEG[:J]",
+                    help="Radau steps to time beside the default, deg, each optionally with the steps that "
+                         "share a Newton matrix (36:1)")
+    ap.add_argument("--newmark-tols", type=float, nargs="*", default=[], metavar="TOL",
+                    help="generated-loop Newmark residual tolerances to time beside the default (1e-10)")
+    ap.add_argument("--lean-only", action="store_true",
+                    help="time only the routes on the lean model (not the exact model, not SciPy's Radau)")
+    args = ap.parse_args()
+    revs = args.revs
     case = load_case(CASES / "rotor4_mu015.toml")
     trimmed = solve_trim(case, case.trim)
     case = case.replace_controls(trimmed.controls)
@@ -123,16 +154,30 @@ def main() -> None:
     print("\n".join(operation_counts(disc)))
     ref = march(case, revs, 0.25, start=start, inflow=lam, compiled=True)
     ref_tip = np.interp(np.arange(int(round(revs * 180)) + 1) * math.radians(2), ref.psi, tip(ref.q[:, 0], disc))
-    full = with_ordering(case, "full")
-    full_start = periodic_start(solve_periodic(replace(full, inflow_model="fixed", fixed_inflow=lam)))
-    routes = {
-        "Radau IIA 24 deg (default, compiled)": lambda: march(case, revs, 2.0, start=start, inflow=lam, method="radau",
-                                                              compiled=True),
+    default = f"Radau IIA {RadauOptions().step_deg:g} deg (default, compiled)"
+    routes = {default: lambda: march(case, revs, 2.0, start=start, inflow=lam, method="radau", compiled=True)}
+    for spec in args.radau_steps:
+        opts = radau_options(spec)
+        routes[f"Radau IIA {opts.step_deg:g} deg, matrix every {opts.jacobian_every}"] = (
+            lambda opts=opts: march(case, revs, 2.0, start=start, inflow=lam, method="radau", compiled=True,
+                                    radau=opts))
+    routes |= {
+        "Newmark 2 deg, generated step loop, lean": lambda: march(case, revs, 2.0, start=start, inflow=lam,
+                                                                  method="implicit_block", compiled=True),
+    }
+    for tol in args.newmark_tols:
+        routes[f"Newmark 2 deg, generated step loop, tol {tol:g}"] = (
+            lambda tol=tol: march(case, revs, 2.0, start=start, inflow=lam, method="implicit_block", compiled=True,
+                                  newmark_block=NewmarkBlockOptions(tol=tol)))
+    routes |= {
         "Newmark 2 deg, compiled, lean": lambda: march(case, revs, 2.0, start=start, inflow=lam, compiled=True),
         "Newmark 2 deg, virtual machine, lean": lambda: march(case, revs, 2.0, start=start, inflow=lam, compiled=False),
-        "Newmark 2 deg, compiled, exact model (before)": lambda: march(full, revs, 2.0, start=full_start, inflow=lam,
-                                                                       compiled=True),
     }
+    if not args.lean_only:
+        full = with_ordering(case, "full")
+        full_start = periodic_start(solve_periodic(replace(full, inflow_model="fixed", fixed_inflow=lam)))
+        routes["Newmark 2 deg, compiled, exact model (before)"] = (
+            lambda: march(full, revs, 2.0, start=full_start, inflow=lam, compiled=True))
     for run in routes.values():  # build or load the generated code before any clock starts
         run()
     walls = {k: [] for k in routes}
@@ -141,31 +186,21 @@ def main() -> None:
         for label, run in routes.items():
             results[label] = run()
             walls[label].append(results[label].wall_time)
-    print(f"route{'':42s}  x real time: median (min-max)   tip error  H 4/rev error  iterations/step")
+    print(f"route{'':43s}  x real time: median (min-max)   tip error  H 4/rev error  iterations/step")
     for label, res in results.items():
         w = np.array(walls[label])
         err = float(np.max(np.abs(tip(res.q[:, 0], disc) - ref_tip)))
-        print(f"{label:47s}  {sim / np.median(w):6.2f} ({sim / w.max():5.2f}-{sim / w.min():5.2f})"
+        print(f"{label:48s}  {sim / np.median(w):6.2f} ({sim / w.max():5.2f}-{sim / w.min():5.2f})"
               f"      {err:9.2e}  {four_per_rev_error(res, per):13.2e}  {np.mean(res.newton_iterations):6.2f}")
-    radau_err = float(np.max(np.abs(tip(results["Radau IIA 24 deg (default, compiled)"].q[:, 0], disc) - ref_tip)))
-    rm = RotorMarch(case, lam, compiled=True)
-    rm.jac, rm.residual_mass  # noqa: B018 - load the compiled Functions before the clock starts
-    samples = np.arange(int(round(revs * 180)) + 1) * math.radians(2)
-    for rtol in (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6):
-        runs = [scipy_radau(rm, start, revs, rtol, samples) for _ in range(3)]
-        q, wall, nfev, njev = min(runs, key=lambda r: r[1])
-        err = float(np.max(np.abs(tip(q[:, 0], disc) - ref_tip)))
-        print(f"SciPy Radau rtol {rtol:.0e}: {sim / wall:6.2f} x real time, {nfev} right-hand sides, {njev} Jacobians, "
-              f"tip error {err:.2e}")
-        if err <= radau_err:
-            ratio = np.median(walls["Radau IIA 24 deg (default, compiled)"]) / wall
-            print(f"at the same tip accuracy the default route takes {ratio:.3f} of SciPy Radau's wall time")
-            break
-    best = sim / np.median(walls["Radau IIA 24 deg (default, compiled)"])
-    newmark = sim / np.median(walls["Newmark 2 deg, compiled, lean"])
+    radau_err = float(np.max(np.abs(tip(results[default].q[:, 0], disc) - ref_tip)))
+    if not args.lean_only:
+        scipy_comparison(case, start, lam, revs, disc, ref_tip, radau_err, np.median(walls[default]), sim)
+    best = sim / np.median(walls[default])
+    newmark = sim / np.median(walls["Newmark 2 deg, generated step loop, lean"])
     print(f"goal: default route >= 20 x real time with tip within 1e-5 R: {'met' if best >= 20 and radau_err < 1e-5 else 'NOT met'} "
           f"({best:.1f} x, tip error {radau_err:.1e})")
-    print(f"goal: Newmark 2 deg >= 10 x real time: {'met' if newmark >= 10 else 'NOT met'} ({newmark:.1f} x)")
+    print(f"goal: Newmark 2 deg >= 10 x real time (generated step loop): {'met' if newmark >= 10 else 'NOT met'} "
+          f"({newmark:.1f} x)")
     print(f"peak memory: {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
 
 

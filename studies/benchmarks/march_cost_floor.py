@@ -9,8 +9,9 @@ For the paper's blade (default modes, 16 Gauss points, the paper's ordering in i
   call (what a step loop in generated code pays, without Python);
 * the budget of one revolution at 20 times real time, and what each route needs per
   revolution at its minimum: Newmark at 2 deg must evaluate at least two residuals per
-  verified step (the predictor's and the converged iterate's), Radau at 24 deg one stage
-  residual per correction plus one, and a Newton matrix every two steps.
+  verified step (the predictor's and the converged iterate's; in the generated loop one
+  more per further correction, and an effective Jacobian per block), Radau at 24 deg one
+  stage residual per correction plus one, and a Newton matrix every two steps.
 
 Run: ``python studies/benchmarks/march_cost_floor.py`` (the compiled Functions come from
 the cache, or take a minute or two to build).
@@ -30,7 +31,8 @@ from common import CASES  # noqa: E402
 from symrotor.cases import load_case  # noqa: E402
 from symrotor.codegen import cache_key, compiled_function, shared_subexpressions  # noqa: E402
 from symrotor.models import build_blade_model  # noqa: E402
-from symrotor.newmark import newton_update  # noqa: E402
+from symrotor.newmark import Scheme, newton_update  # noqa: E402
+from symrotor.newmark_block import NewmarkBlockOptions, effective_jacobian_function, step_residual_function  # noqa: E402
 from symrotor.radau import RadauOptions, newton_matrix_function, stage_residual_function  # noqa: E402
 
 BLADES, BATCH = 4, 400
@@ -56,7 +58,11 @@ def main() -> None:
     funs = {"residual": model.residual,
             "Radau stage residual (3 residuals)": stage_residual_function(shared_subexpressions(model.residual)),
             "Radau Newton matrix": newton_matrix_function(shared_subexpressions(model.jacobians)),
-            "Newmark one-call update": newton_update(model.residual)}
+            "Newmark one-call update": newton_update(model.residual),
+            "Newmark step residual (generated loop)": step_residual_function(shared_subexpressions(model.residual),
+                                                                             Scheme()),
+            "Newmark effective Jacobian": effective_jacobian_function(shared_subexpressions(model.jacobians),
+                                                                      Scheme())}
     cost = {}
     print(f"{type(model).__name__}, {disc.n_dof} coordinates, {disc.n_gauss} Gauss points; per blade:")
     for label, fun in funs.items():
@@ -72,6 +78,12 @@ def main() -> None:
     print(f"Newmark 2 deg, two residuals per verified step and nothing else: {newmark * 1e3:.2f} ms per revolution "
           f"-> at most {rev / newmark:.1f} x real time (one update per step: "
           f"{rev / (180 * BLADES * cost['Newmark one-call update']):.1f} x)")
+    block = NewmarkBlockOptions()
+    for corrections in (1, 1.5, 2):
+        newmark = 180 * BLADES * ((1 + corrections) * cost["Newmark step residual (generated loop)"]
+                                  + cost["Newmark effective Jacobian"] / block.jacobian_every)
+        print(f"Newmark 2 deg in generated code, {corrections:g} corrections per step, effective Jacobian every "
+              f"{block.jacobian_every} steps: {newmark * 1e3:.2f} ms per revolution -> {rev / newmark:.1f} x real time")
     opt = RadauOptions()
     steps = 360 / opt.step_deg
     # The shipped tolerance (1e-8) takes about 3.5 corrections per step on the trimmed orbit
