@@ -117,7 +117,8 @@ def main() -> None:
           f"{res.final.objective / res.initial.objective:.4f}", flush=True)
     design_dir = out / "optimise_4rev"
     design_dir.mkdir(parents=True, exist_ok=True)
-    for name, text in designed_files(CASE, space, res.d, design_dir).items():
+    header = f"Written by studies/optimise_4rev.py: the design IPOPT ended on ({res.status})."
+    for name, text in designed_files(CASE, space, res.d, header).items():
         write_text(design_dir / name, text)
     optimised = load_case(design_dir / "case.toml")
 

@@ -32,9 +32,9 @@ from .cases import Case
 from .design import DesignSpace, design_field, parse_variables
 from .errors import InputError
 from .targets import TrimSpec
+from .optimize import DESIGN_TIME_LIMIT
 from .trim import TrimmedOutputs, TrimProblem
-from .vibration import DIRECTIONS
-from .vibration_objective import hub_harmonic, seat_accelerations
+from .vibration_objective import hub_harmonic, output_rows, seat_accelerations
 
 #: Mechanic's adjustments: the design field each is, its range and whether that is a factor
 #: of the blade's value (else a change, in the field's unit).
@@ -85,9 +85,9 @@ class Condition:
     def __init__(self, case: Case, spec: TrimSpec, space: DesignSpace, transfer: CabinTransfer, points: tuple,
                  directions: tuple, compiled: bool | None = None) -> None:
         self.case = case
-        self.trim = TrimProblem(case, spec, compiled=compiled, design=space)
+        self.trim = TrimProblem(case, spec, compiled=compiled, design=space, time_limit=DESIGN_TIME_LIMIT)
         re, im = seat_accelerations(transfer, case.rotor.omega, 1, hub_harmonic(self.trim, 1))
-        rows = [3 * points.index(p) + DIRECTIONS.index(d) for p in points for d in directions]
+        rows = output_rows(points, [(p, d) for p in points for d in directions])
         self.outputs = TrimmedOutputs(self.trim, ca.vertcat(re[rows], im[rows]))
         self.n_out = len(rows)
         self._x = None
@@ -111,9 +111,10 @@ def _least_squares(a0: list, jac: list, columns: np.ndarray, bounds: tuple) -> n
     Adjusting every blade alike changes no 1/rev load, and an adjustment pattern with no
     first cyclic component (on four blades: 1 and 3 against 2 and 4) changes it only through
     the blades' own dissimilarity, a second-order effect that a linear step misjudges: the
-    least-squares problem is ill-conditioned. A Tikhonov term of weight :data:`TIKHONOV`
-    times the largest singular value leaves out the directions weaker than that, and shrinks
-    the strong ones by under 0.3 %.
+    least-squares problem is ill-conditioned. A Tikhonov term of weight lambda =
+    :data:`TIKHONOV` times the largest singular value shrinks each direction of singular value
+    sigma by sigma^2 / (sigma^2 + lambda^2): the strongest by 0.25 %, one at a fifth of it by
+    6 %, the weak ones above to nothing. ``refine`` steps remove the shrinkage that matters.
     """
     u = np.zeros(jac[0].shape[1])
     a = np.concatenate([np.vstack([j.real for j in jac]), np.vstack([j.imag for j in jac])])[:, columns]
@@ -252,6 +253,9 @@ class Hypothesis:
     residual : float
         r.m.s. misfit over r.m.s. measurement.
     iterations : int
+        Gauss-Newton steps (0: the linear fit only).
+    converged : bool
+        Whether the Gauss-Newton fit met its step tolerance inside the range searched.
     """
 
     blade: int
@@ -260,6 +264,7 @@ class Hypothesis:
     nominal: float
     residual: float
     iterations: int
+    converged: bool = False
 
     @property
     def error(self) -> float:
@@ -291,6 +296,9 @@ def identify(case: Case, spec: TrimSpec, mus: list[float], measured: list[np.nda
         Best first: the nonlinear fits, then the others by their linear residual.
     """
     say = progress.stage if progress is not None else (lambda _t: None)
+    if len(set(case.rotor.blades)) != 1:
+        raise InputError(case.source, "overrides", "the identification needs the nominal rotor, all blades alike "
+                                                   "(the measured rotor's difference is what it finds)")
     target = np.concatenate([np.asarray(m) for m in measured])
     norm = float(np.linalg.norm(target)) or 1.0
     tables = [t for kind in kinds for t in _per_blade(case, *ERRORS[kind])]
@@ -309,13 +317,14 @@ def identify(case: Case, spec: TrimSpec, mus: list[float], measured: list[np.nda
         col = np.concatenate([jac0[:, j].real, jac0[:, j].imag])
         res = np.concatenate([r0.real, r0.imag])
         step = -float(col @ res / (col @ col)) if col @ col else 0.0
-        linear.append((float(np.linalg.norm(res + step * col)) / norm, j, float(np.clip(d0[j] + step, lo[j], hi[j]))))
+        dj = float(np.clip(d0[j] + step, lo[j], hi[j]))  # ranked by the fit it can reach
+        linear.append((float(np.linalg.norm(res + (dj - d0[j]) * col)) / norm, j, dj))
     linear.sort()
     out = []
     for rank, (resid, j, dj) in enumerate(linear):
         var = space.variables[j]
         kind = kinds[j // case.rotor.n_blades]
-        it = 0
+        it, converged = 0, False
         if rank < fits:
             say(f"fitting a {kind} error of blade {var.blades[0] + 1}")
             d = d0.copy()
@@ -326,9 +335,10 @@ def identify(case: Case, spec: TrimSpec, mus: list[float], measured: list[np.nda
                 step = -float(col @ np.concatenate([r.real, r.imag]) / (col @ col))
                 d[j] = float(np.clip(d[j] + step, lo[j], hi[j]))
                 if abs(step) < GN_STEP_TOL * max(1.0, abs(d[j])):
+                    converged = lo[j] < d[j] < hi[j]  # a fit stopped on a bound is not converged
                     break
             resid = float(np.linalg.norm(evaluate(d)[0])) / norm
             dj = d[j]
-        out.append(Hypothesis(var.blades[0] + 1, kind, float(var.scale * dj), var.initial, resid, it))
+        out.append(Hypothesis(var.blades[0] + 1, kind, float(var.scale * dj), var.initial, resid, it, converged))
     fitted = sorted(out[:fits], key=lambda h: h.residual)
     return fitted + out[fits:]

@@ -30,6 +30,7 @@ import dataclasses
 import math
 import os
 import re
+import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,9 +38,10 @@ import numpy as np
 
 from .errors import InputError
 from .parameters import parameter_names, unpack
-from .rotordata import BladeProperties, RotorData
+from .rotordata import (BLADE_FIELDS, DISTRIBUTION_FACTOR_FIELD, PITCH_OFFSET_FIELD, POINT_MASS_FIELD,
+                        POINT_OFFSET_FIELD, BladeProperties, RotorData, parse_rotor)
 from .tomlout import toml_text
-from .validation import Field, check_table, check_tables, load_toml
+from .validation import Field, check_table, check_tables, check_value, load_toml
 
 @dataclass(frozen=True)
 class DesignField:
@@ -62,6 +64,8 @@ class DesignField:
         The entry of that attribute, for the concentrated masses and the distributions.
     in_degrees : bool
         Whether the file gives it in degrees (the property is in rad).
+    spec : Field or None
+        The field's declaration in the rotor schema: the range every design must stay in.
     """
 
     name: str
@@ -71,6 +75,7 @@ class DesignField:
     property_name: str
     index: int | None = None
     in_degrees: bool = False
+    spec: Field | None = None
 
     def per_unit(self, rotor: RotorData) -> float:
         """The parameter entry per unit of the field (the field is linear in it)."""
@@ -128,8 +133,10 @@ def design_field(source: str, where: str, name, rotor: RotorData) -> DesignField
     """
     if isinstance(name, str) and name in SCALAR_FIELDS:
         entry, unit, zero = SCALAR_FIELDS[name]
-        prop = "pitch_offset" if name == "pitch_offset_deg" else name
-        return DesignField(name, entry, unit, zero, prop, in_degrees=name == "pitch_offset_deg")
+        pitch = name == "pitch_offset_deg"
+        prop = "pitch_offset" if pitch else name
+        spec = PITCH_OFFSET_FIELD if pitch else BLADE_FIELDS[name]
+        return DesignField(name, entry, unit, zero, prop, in_degrees=pitch, spec=spec)
     match = _INDEXED.match(name) if isinstance(name, str) else None
     if match is None:
         raise InputError(source, where, f"unknown design field {name!r}; allowed: {', '.join(FIELD_FORMS)}")
@@ -141,7 +148,8 @@ def design_field(source: str, where: str, name, rotor: RotorData) -> DesignField
                                             f"masses[k] needs k in [0, {len(disc.point_masses) - 1}]"
                              if disc.point_masses else "the rotor has no [[masses]] stations")
         group, unit, zero = MASS_FIELDS[part]
-        return DesignField(name, f"{group}[{k}]", unit, zero, group, k)
+        spec = POINT_MASS_FIELD if part == "mass" else POINT_OFFSET_FIELD
+        return DesignField(name, f"{group}[{k}]", unit, zero, group, k, spec=spec)
     field, k = match.group(3), int(match.group(4))
     if field not in FACTOR_FIELDS:
         raise InputError(source, where, f"unknown distribution field {field!r}; allowed: {', '.join(FACTOR_FIELDS)}")
@@ -150,7 +158,7 @@ def design_field(source: str, where: str, name, rotor: RotorData) -> DesignField
                                         f"in [0, {disc.n_nodes - 1}]" if disc.n_nodes else
                          "the rotor has no [distribution] table")
     group = "mass_factors" if field == "mass_per_length" else f"{field}_factors"
-    return DesignField(name, f"{group}[{k}]", "", 0.1, group, k)
+    return DesignField(name, f"{group}[{k}]", "", 0.1, group, k, spec=DISTRIBUTION_FACTOR_FIELD)
 
 
 VARIABLE_KEYS = {
@@ -296,6 +304,8 @@ def parse_variables(source: str, tables: list, rotor: RotorData, prefix: str = "
         field, lo, hi = ref.name, values["lower"], values["upper"]
         if not lo < hi:
             raise InputError(source, f"{where}.upper", f"must be above lower = {lo:g} (got {hi:g})")
+        for key, value in (("lower", lo), ("upper", hi)):  # a design the rotor file could not hold is refused
+            check_value(source, f"{where}.{key}", value, dataclasses.replace(ref.spec, required=True))
         groups = [blades] if blades_value == "all" else [(b,) for b in blades]
         for group in groups:
             inits = {ref.value(rotor.blades[b]) for b in group}
@@ -307,7 +317,8 @@ def parse_variables(source: str, tables: list, rotor: RotorData, prefix: str = "
             if not lo <= init <= hi:
                 raise InputError(source, f"{where}.lower",
                                  f"the bounds [{lo:g}, {hi:g}] {ref.unit} exclude the initial design {init:g}")
-            scale = abs(init) if init != 0 else ref.zero_scale
+            # Of order one in d whatever the start: a start near zero would blow the bounds up.
+            scale = max(abs(init), ref.zero_scale)
             out.append(DesignVariable(field, group, init, lo, hi, scale, ref))
     if not out:
         raise InputError(source, prefix, "no design variables")
@@ -454,8 +465,13 @@ def _override_table(blade: BladeProperties, index: int, disc) -> dict:
     return out
 
 
-def designed_files(case_path: str | Path, space: DesignSpace, d: np.ndarray, out_dir: Path) -> dict[str, str]:
+def designed_files(case_path: str | Path, space: DesignSpace, d: np.ndarray, header: str,
+                   fuselage: str | Path | None = None) -> dict[str, str]:
     """The TOML texts of the design ``d``: a rotor file and a case file that names it.
+
+    ``header`` heads both files (e.g. which command wrote them and whether it converged);
+    ``fuselage`` is the airframe the case names (default the original case's), as an
+    absolute path so that the files can be moved.
 
     The rotor file holds the case's blades at ``d`` (the ``[blade]`` table's blade with the
     rotor-wide variables, every blade that differs from it as an ``[[overrides]]`` entry
@@ -477,7 +493,9 @@ def designed_files(case_path: str | Path, space: DesignSpace, d: np.ndarray, out
     raw_rotor = {k: v for k, v in raw_rotor.items() if k not in ("reference", "overrides")}
     disc = rotor.discretisation
     structure = {k: raw_rotor["blade"][k] for k in ("tab_start", "tab_end") if k in raw_rotor["blade"]}
-    raw_rotor["blade"] = {**_blade_table(base), **structure}
+    if base.pitch_offset:  # [blade] has no pitch offset: every blade gets its own override
+        base = dataclasses.replace(base, pitch_offset=0.0)
+    raw_rotor["blade"] = {**{k: v for k, v in _blade_table(base).items() if k != "pitch_offset_deg"}, **structure}
     if disc.point_masses:
         raw_rotor["masses"] = [{"station": r, "mass": m, "offset": o}
                                for r, m, o in zip(disc.point_masses, base.point_mass, base.point_offset)]
@@ -486,11 +504,16 @@ def designed_files(case_path: str | Path, space: DesignSpace, d: np.ndarray, out
     overrides = [_override_table(blades[b], b, disc) for b in range(rotor.n_blades) if blades[b] != base]
     if overrides:
         raw_rotor["overrides"] = overrides
+    rotor_text = toml_text(raw_rotor, header)
+    written = parse_rotor(tomllib.loads(rotor_text), "rotor.toml")
+    if list(written.blades) != list(blades):
+        raise RuntimeError("the rotor file written for the design does not reproduce its blades")
     new_case = {k: v for k, v in raw_case.items() if k not in ("overrides", "design")}
     new_case["rotor"] = "rotor.toml"
-    if "fuselage" in raw_case:
-        new_case["fuselage"] = os.path.relpath(case_path.parent / raw_case["fuselage"], out_dir)
-    header = f"Written by symrotor optimize from {case_path}: the optimised design."
-    return {"rotor.toml": toml_text(raw_rotor, header), "case.toml": toml_text(new_case, header)}
+    fuselage = fuselage if fuselage is not None else (case_path.parent / raw_case["fuselage"]
+                                                      if "fuselage" in raw_case else None)
+    if fuselage is not None:
+        new_case["fuselage"] = os.path.abspath(fuselage)
+    return {"rotor.toml": rotor_text, "case.toml": toml_text(new_case, header)}
 
 

@@ -39,14 +39,19 @@ from .modes import in_vacuum, natural_modes, steady_deflection
 from .parameters import PARAMETER_NAMES
 from .targets import TrimSpec
 from .trim import IterationWatch, TrimmedOutputs, TrimProblem
-from .vibration import DIRECTIONS
-from .vibration_objective import hub_harmonic, seat_accelerations
+from .vibration_objective import hub_harmonic, output_rows, seat_accelerations
 
 #: IPOPT's tolerance on the scaled objective's optimality and the constraint violation of a success.
 OPTIMALITY_TOL = 1e-6
 SUCCESS_VIOLATION = 1e-7
+#: How far (per rev) a recomputed frequency may lie outside its band at a success: IPOPT's
+#: bounds hold to its tolerance.
+BAND_SLACK = 1e-6
 #: Default iteration cap.
 MAX_ITER = 150
+#: Wall time a trim of a design may take, s: four distinct blades on a loaded machine take
+#: minutes where the shipped rotor's trim takes a second.
+DESIGN_TIME_LIMIT = 600.0
 _AIR = PARAMETER_NAMES.index("air_density")
 
 
@@ -101,7 +106,8 @@ class OptimizationProblem:
                  transfer: CabinTransfer | None = None, compiled: bool | None = None, announce=None,
                  max_iter: int = MAX_ITER) -> None:
         self.case, self.space, self.goal = case, space, goal
-        self.trim = TrimProblem(case, spec, compiled=compiled, announce=announce, design=space)
+        self.trim = TrimProblem(case, spec, compiled=compiled, announce=announce, design=space,
+                                time_limit=DESIGN_TIME_LIMIT)
         self.model = build_blade_model(case.rotor.discretisation)
         self.max_iter = max_iter
         sym = self.trim.symbols
@@ -125,8 +131,7 @@ class OptimizationProblem:
             raise ValueError("a cabin objective needs the fuselage transfer")
         ar, ai = seat_accelerations(transfer, rotor.omega, goal.harmonic, (re, im))
         wanted = [(p, d) for p in goal.points for d in goal.directions]
-        # The transfer's outputs are x, y, z of each goal point in turn (symrotor.vibration.transfer_for).
-        rows = [3 * goal.points.index(p) + DIRECTIONS.index(d) for p, d in wanted]
+        rows = output_rows(goal.points, wanted)
         return [f"{p}.{d}" for p, d in wanted], ar[rows] ** 2 + ai[rows] ** 2
 
     # -- modes -----------------------------------------------------------------------
@@ -272,7 +277,8 @@ class OptimizationResult:
     bands : list
         Per distinct blade, ``(low, high)`` per undamped mode: the band it was kept in, per rev.
     undamped_initial, undamped_final : list
-        Per distinct blade, the undamped frequencies the constraint holds, per rev.
+        Per distinct blade, the undamped frequencies the constraint holds, per rev, computed
+        at the initial and final designs (a final one outside its band is not a success).
     multipliers : dict
         ``lam_g`` and ``lam_x`` of the final point (for checks of the KKT conditions).
     z : numpy.ndarray
@@ -333,10 +339,19 @@ def optimise(problem: OptimizationProblem, progress=None) -> OptimizationResult:
     lo, hi = nlp["lbz"][n_x + n_d + n * nb:n_x + n_d + 2 * n * nb], nlp["ubz"][n_x + n_d + n * nb:n_x + n_d + 2 * n * nb]
     bands = [[(float(a), float(b)) for a, b in zip(lo[i * n:(i + 1) * n], hi[i * n:(i + 1) * n])] for i in range(nb)]
     initial_modes = problem.undamped_modes(x0, d0)
+    # The frequencies recomputed at the final design, not the NLP's unknowns: each in its band,
+    # and the unknowns the same eigenvalues (two unknown pairs settled on one eigenpair would
+    # leave a real mode untracked, maybe outside its band; orthogonality constraints would make
+    # the mode equations redundant, so this is checked after the solve).
+    final_modes = [m[1] for m in problem.undamped_modes(x, d)]
+    in_bands = all(lo_i - BAND_SLACK <= w <= hi_i + BAND_SLACK for f, band in zip(final_modes, bands)
+                   for w, (lo_i, hi_i) in zip(f, band))
+    tracked = all(np.allclose(np.sort(o), f, rtol=0, atol=BAND_SLACK) for o, f in zip(om, final_modes))
+    in_bands = in_bands and tracked
     return OptimizationResult(
         problem.evaluate(x0, d0), problem.evaluate(x, d), stats["return_status"],
-        bool(stats["success"]) and viol < SUCCESS_VIOLATION, stats["iter_count"], solve, build, viol, bands,
-        [m[1].tolist() for m in initial_modes], om.tolist(),
+        bool(stats["success"]) and viol < SUCCESS_VIOLATION and in_bands, stats["iter_count"], solve, build, viol,
+        bands, [m[1].tolist() for m in initial_modes], [f.tolist() for f in final_modes],
         {"lam_g": np.asarray(sol["lam_g"]).ravel(), "lam_x": np.asarray(sol["lam_x"]).ravel(), "nlp": nlp}, z, x, d)
 
 

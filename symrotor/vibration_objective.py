@@ -22,6 +22,7 @@ import numpy as np
 from .cabin import CabinTransfer
 from .harmonics import collocation_points
 from .hubloads import blade_hub_loads, root_components
+from .vibration import DIRECTIONS
 
 #: The six hub-node loads of :func:`symrotor.cabin.hub_load_vector`, with their signs.
 HUB_VECTOR = (("H", 1.0), ("Y", 1.0), ("T", 1.0), ("Mx", 1.0), ("My", 1.0), ("Q", -1.0))
@@ -80,3 +81,9 @@ def seat_accelerations(transfer: CabinTransfer, omega: float, n: int, hub: tuple
     ar, ai = ca.DM(acc.real), ca.DM(acc.imag)
     fr, fi = hub
     return ca.mtimes(ar, fr) - ca.mtimes(ai, fi), ca.mtimes(ar, fi) + ca.mtimes(ai, fr)
+
+
+def output_rows(points: tuple, wanted: list[tuple]) -> list[int]:
+    """Rows of a :func:`symrotor.vibration.transfer_for` transfer (x, y, z of each of
+    ``points`` in turn) for the ``(point, direction)`` pairs ``wanted``."""
+    return [3 * points.index(p) + DIRECTIONS.index(d) for p, d in wanted]

@@ -66,9 +66,9 @@ def test_identification_finds_the_planted_blade(transfer):
     best = identify(_case(), SPEC, MUS, measured, transfer, POINTS, kinds=kinds, compiled=False)
     assert (best[0].blade, best[0].kind) == (3, "lift_slope")
     assert best[0].error == pytest.approx(0.025, abs=1e-6)
-    assert best[0].residual < 1e-6 < best[1].residual
-    # 5 % noise on every measured amplitude and phase: the blade is still found, the error
-    # within a few tenths of a per cent (reported by the study).
+    assert best[0].residual < 1e-6 < best[1].residual and best[0].converged
+    # 5 % noise on every measured amplitude and phase: the blade and the kind are still found,
+    # the error within a fifth of itself (the study reports the spread over draws).
     rng = np.random.default_rng(1)
     noisy = [m * (1 + 0.05 * (rng.standard_normal(m.shape) + 1j * rng.standard_normal(m.shape))) for m in measured]
     guess = identify(_case(), SPEC, MUS, noisy, transfer, POINTS, kinds=kinds, compiled=False)[0]

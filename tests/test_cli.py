@@ -253,7 +253,7 @@ def _balance(tmp_path):
         before, predicted, after = (np.array([[v["amplitude_ms2"] for v in c] for c in out[k]])
                                     for k in ("before", "predicted", "after"))
         assert np.max(np.abs(after - predicted)) < 0.01 * np.max(before)
-        assert out["removed"][0] > 0.2 and out["adjustments"]["pitch"][0] < 0  # the lifting blade is pitched down
+        assert out["removed"][0] > 0.2 and out["adjustments"]["pitch_deg"][0] < 0  # the lifting blade is pitched down
     return [case, "--no-compiled", "--fuselage", MODELS / "fuselage_truss_placed.toml"], check
 
 

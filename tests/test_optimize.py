@@ -115,7 +115,7 @@ def test_written_design_reads_back_as_the_designed_blades(models_dir, tmp_path):
         {"field": "mass_per_length", "lower": 5.0, "upper": 7.0},
         {"field": "pitch_offset_deg", "blades": [3], "lower": -1.0, "upper": 1.0}], case.rotor))
     d = space.initial + np.array([0.02, 0.4])
-    for name, text in designed_files(path, space, d, tmp_path).items():
+    for name, text in designed_files(path, space, d, "test").items():
         (tmp_path / name).write_text(text)
     new = load_case(tmp_path / "case.toml")
     # TOML keeps Python's shortest round-trip repr of every float: equal, not close.

@@ -7,7 +7,6 @@ import json
 import math
 import tomllib
 from dataclasses import dataclass, replace
-from pathlib import Path
 
 import numpy as np
 
@@ -121,6 +120,17 @@ def _measurements(path: str, points: list[str], directions: list[str]) -> tuple[
     return mus, out
 
 
+#: The unit suffix of each kind's numbers in the JSON (degrees only in fields named *_deg).
+UNITS = {"pitch": "_deg", "tab": "_cm0", "weight": "_kg", "lift_slope": "_per_rad", "mass": "_kg_per_m"}
+
+
+def _hypothesis(h) -> dict:
+    u = UNITS[h.kind]
+    error = "error_deg" if h.kind == "pitch" else "error_relative"
+    return {"blade": h.blade, "kind": h.kind, f"value{u}": h.value, f"nominal{u}": h.nominal, error: h.error,
+            "residual": h.residual, "nonlinear_fit": h.iterations > 0, "converged": h.converged}
+
+
 def run(args, progress: Progress):
     case = load_case(args.case)
     if case.trim is None:
@@ -133,20 +143,17 @@ def run(args, progress: Progress):
     if args.identify:
         mus, measured = _measurements(args.identify, points, directions)
         hyps = identify(case, case.trim, mus, measured, transfer, tuple(points), tuple(directions), progress=progress)
-        return IdentifyOutput(args.case, args.identify, [f"mu {m:g}" for m in mus],
-                              [{"blade": h.blade, "kind": h.kind, "value": h.value, "nominal": h.nominal,
-                                "error": h.error, "residual": h.residual, "nonlinear_fit": h.iterations > 0}
-                               for h in hyps])
+        return IdentifyOutput(args.case, args.identify, [f"mu {m:g}" for m in mus], [_hypothesis(h) for h in hyps])
     kinds = _names(args.adjust)
     if not kinds or any(k not in ADJUSTMENTS for k in kinds) or len(set(kinds)) != len(kinds):
         raise InputError("argument", "--adjust", f"give distinct adjustments from {', '.join(ADJUSTMENTS)}")
     mus = _mus(args.conditions) if args.conditions else [case.mu]
     res = balance(case, case.trim, mus, kinds, transfer, tuple(points), tuple(directions), args.refine,
                   progress=progress)
-    out = BalanceOutput(args.case, res.conditions, res.outputs, res.adjustments,
+    out = BalanceOutput(args.case, res.conditions, res.outputs, {k + UNITS[k]: v for k, v in res.adjustments.items()},
                         [_complex_list(v) for v in res.before], [_complex_list(v) for v in res.predicted],
                         [_complex_list(v) for v in res.after], res.removed(res.after),
-                        {k: {"adjustment": v["adjustment"], "removed": res.removed(v["after"])}
+                        {k: {"adjustment" + UNITS[k]: v["adjustment"], "removed": res.removed(v["after"])}
                          for k, v in res.by_kind.items()}, {})
     if args.out:
         out = replace(out, files=_write(args, res, mus, out))
@@ -154,7 +161,8 @@ def run(args, progress: Progress):
 
 
 def _write(args, res, mus: list[float], out: BalanceOutput) -> dict:
-    texts = designed_files(args.case, res.space, res.d, Path(args.out).resolve())
+    texts = designed_files(args.case, res.space, res.d, f"Written by symrotor balance from {args.case}: the adjusted "
+                                                          "rotor.", args.fuselage)
     case_raw = tomllib.loads(texts.pop("case.toml"))
     writers = {"rotor.toml": texts["rotor.toml"]}
     for mu in mus:
@@ -170,13 +178,14 @@ def show(out) -> None:
     if isinstance(out, IdentifyOutput):
         print(f"{out.case}: 1/rev measurements of {out.measured} at {', '.join(out.conditions)}")
         for h in out.hypotheses[:6]:
+            error = h.get("error_deg", h.get("error_relative"))
             unit = "deg" if h["kind"] == "pitch" else "(relative)"
-            print(f"  blade {h['blade']} {h['kind']:10s} error {h['error']:+.5g} {unit}  residual {h['residual']:.2e}"
-                  + ("" if h["nonlinear_fit"] else "  (linear fit)"))
+            note = "" if h["converged"] else "  (linear fit)" if not h["nonlinear_fit"] else "  (fit did not converge)"
+            print(f"  blade {h['blade']} {h['kind']:10s} error {error:+.5g} {unit}  residual {h['residual']:.2e}{note}")
         return
     print(f"{out.case}: balanced at {', '.join(out.conditions)} on {', '.join(out.outputs)}")
-    for kind, values in out.adjustments.items():
-        unit = {"pitch": "deg", "tab": "cm0", "weight": "kg"}[kind]
+    for key, values in out.adjustments.items():
+        kind, unit = key.split("_", 1)
         print(f"  {kind:6s} " + "  ".join(f"blade {b + 1} {v:+.4f}" for b, v in enumerate(values)) + f" {unit}")
     for c, cond in enumerate(out.conditions):
         before = ", ".join(f"{v['amplitude_g']:.4f}" for v in out.before[c])

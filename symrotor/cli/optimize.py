@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
-from pathlib import Path
 
 from ..cabin_vibration import DEFAULT_POINTS, airframe
 from ..cases import load_case
@@ -83,14 +82,22 @@ def run(args, progress: Progress) -> OptimizeOutput:
                          f"must be in [1, {case.harmonics - 1}] (below the case's harmonics H = {case.harmonics})")
     transfer = None
     if goal.objective == "cabin":
-        transfer = airframe(args.fuselage, case, goal.points).transfer
+        try:
+            transfer = airframe(args.fuselage, case, goal.points).transfer
+        except InputError as exc:
+            if exc.field != "--points":
+                raise
+            raise InputError(args.case, "design.points", exc.problem) from None
     progress.stage("building the trim NLP with the design variables")
     problem = OptimizationProblem(case, case.trim, space, goal, transfer, announce=progress.stage,
                                   max_iter=args.max_iter)
     res = optimise(problem, progress)
     files = {}
     if args.out:
-        texts = designed_files(args.case, space, res.d, Path(args.out).resolve())
+        state = ("the optimised design" if res.success else
+                 f"the best point of an optimisation that did not converge (IPOPT {res.status})")
+        texts = designed_files(args.case, space, res.d, f"Written by symrotor optimize from {args.case}: {state}.",
+                               args.fuselage)
         summary = OptimizeOutput.of(args.case, goal, res, {}).to_json()
 
         def writer(text):
