@@ -146,6 +146,8 @@ class BalanceResult:
         Per adjustment kind alone: ``{"adjustment": [...], "after": [[...]]}`` (confirmed).
     space : DesignSpace
         The adjustments as design variables, and ``d`` the balanced rotor's design vector.
+    controls_deg : list of dict
+        Per condition, the controls the adjusted rotor is trimmed to (theta0, theta1c, theta1s).
     """
 
     conditions: list
@@ -157,6 +159,7 @@ class BalanceResult:
     by_kind: dict
     space: DesignSpace
     d: np.ndarray
+    controls_deg: list
 
     def removed(self, after: list) -> list[float]:
         """Per condition, the share of the r.m.s. 1/rev acceleration removed (1 = all)."""
@@ -222,6 +225,7 @@ def balance(case: Case, spec: TrimSpec, mus: list[float], kinds: list[str], tran
                                (limits[0] - u, limits[1] - u))
         pairs = [c.at(d0 + u) for c in conds]
     after = [p[0] for p in pairs]
+    controls = [{k: math.degrees(v) for k, v in vars(c.trim.controls(c._x)).items()} for c in conds]
     by_kind = {}
     for k, kind in enumerate(kinds):
         cols = everything[k * n:(k + 1) * n]
@@ -235,7 +239,7 @@ def balance(case: Case, spec: TrimSpec, mus: list[float], kinds: list[str], tran
     adjustments = {kind: (u[k * n:(k + 1) * n] * scale[k * n:(k + 1) * n]).tolist() for k, kind in enumerate(kinds)}
     return BalanceResult([f"mu {m:g}" for m in mus], [f"{p}.{d}" for p in points for d in directions], adjustments,
                          [a.tolist() for a in a0], [a.tolist() for a in predicted], [a.tolist() for a in after],
-                         by_kind, space, d0 + u)
+                         by_kind, space, d0 + u, controls)
 
 
 @dataclass(frozen=True)

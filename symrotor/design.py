@@ -294,12 +294,11 @@ def parse_variables(source: str, tables: list, rotor: RotorData, prefix: str = "
     out = []
     for k, table in enumerate(check_tables(source, prefix, tables)):
         where = f"{prefix}[{k}]"
-        raw = dict(table)
-        blades_value = raw.pop("blades", "all")
-        if "field" not in raw:
+        values = check_table(source, where, table, VARIABLE_KEYS, extra_ok=("field", "blades"))
+        if "field" not in table:
             raise InputError(source, f"{where}.field", f"missing; allowed: {', '.join(FIELD_FORMS)}")
-        ref = design_field(source, f"{where}.field", raw.pop("field"), rotor)
-        values = check_table(source, where, raw, VARIABLE_KEYS)
+        ref = design_field(source, f"{where}.field", table["field"], rotor)
+        blades_value = table.get("blades", "all")
         blades = _blades(source, f"{where}.blades", blades_value, rotor.n_blades)
         field, lo, hi = ref.name, values["lower"], values["upper"]
         if not lo < hi:
@@ -405,8 +404,7 @@ class DesignGoal:
 
 def parse_goal(source: str, table: dict, n_blades: int, points: tuple) -> DesignGoal:
     """The goal of a ``[design]`` table (its ``variables`` aside)."""
-    raw = {k: v for k, v in table.items() if k not in ("variables", "points", "directions")}
-    values = check_table(source, "design", raw, GOAL_KEYS)
+    values = check_table(source, "design", table, GOAL_KEYS, extra_ok=("variables", "points", "directions"))
     pts = table.get("points", list(points))
     dirs = table.get("directions", ["z"])
     for name, value, allowed in (("points", pts, None), ("directions", dirs, ("x", "y", "z"))):
@@ -466,12 +464,13 @@ def _override_table(blade: BladeProperties, index: int, disc) -> dict:
 
 
 def designed_files(case_path: str | Path, space: DesignSpace, d: np.ndarray, header: str,
-                   fuselage: str | Path | None = None) -> dict[str, str]:
+                   fuselage: str | Path | None = None, controls_deg: dict | None = None) -> dict[str, str]:
     """The TOML texts of the design ``d``: a rotor file and a case file that names it.
 
     ``header`` heads both files (e.g. which command wrote them and whether it converged);
     ``fuselage`` is the airframe the case names (default the original case's), as an
-    absolute path so that the files can be moved.
+    absolute path so that the files can be moved; ``controls_deg`` (theta0, theta1c,
+    theta1s) the controls the design was trimmed to, written as the case's controls.
 
     The rotor file holds the case's blades at ``d`` (the ``[blade]`` table's blade with the
     rotor-wide variables, every blade that differs from it as an ``[[overrides]]`` entry
@@ -510,6 +509,8 @@ def designed_files(case_path: str | Path, space: DesignSpace, d: np.ndarray, hea
         raise RuntimeError("the rotor file written for the design does not reproduce its blades")
     new_case = {k: v for k, v in raw_case.items() if k not in ("overrides", "design")}
     new_case["rotor"] = "rotor.toml"
+    if controls_deg is not None:
+        new_case["controls"] = {f"{k}_deg": float(v) for k, v in controls_deg.items()}
     fuselage = fuselage if fuselage is not None else (case_path.parent / raw_case["fuselage"]
                                                       if "fuselage" in raw_case else None)
     if fuselage is not None:

@@ -16,7 +16,7 @@ from ..cases import FLIGHT_FIELDS, load_case
 from ..conventions import G0
 from ..design import designed_files
 from ..errors import InputError
-from ..io import Output, write_file_set
+from ..io import Output, check_output, write_file_set
 from ..tomlout import toml_text
 from ..validation import Field, check_table, check_tables, check_value, load_toml
 from ..vibration import DIRECTIONS
@@ -25,7 +25,11 @@ from .harness import JsonResult, Progress, case_argument, compiled_option, optio
 NAME = "balance"
 HELP = "track and balance: pitch-link, tab and weight adjustments per blade against the 1/rev cabin vibration"
 
+#: The output options, checked before the work starts (that a directory can be made there);
+#: which files it may already hold is checked in :func:`run`, where the conditions are known.
 OUTPUTS = {"out": Output("directory", members=None)}
+#: The files of ``--out`` besides one ``case_mu<MU>.toml`` per condition.
+OUT_FILES = ("rotor.toml", "result.json", "manifest.json")
 MEASUREMENT_FIELDS = {"mu": FLIGHT_FIELDS["mu"], "point": Field(str), "direction": Field(str, "", choices=DIRECTIONS),
                       "amplitude_ms2": Field(float, "m/s^2", 0.0, 1e3), "phase_deg": Field(float, "deg", -360.0, 360.0)}
 
@@ -43,7 +47,7 @@ def _mus(text: str) -> list[float]:
             raise InputError("argument", "--conditions", f"{item!r} is not an advance ratio") from None
         out.append(check_value("argument", "--conditions", value, FLIGHT_FIELDS["mu"]))
     if not out or len(set(out)) != len(out):
-        raise InputError("argument", "--conditions", "give distinct advance ratios, comma separated")
+        raise InputError("argument", "--conditions", f"give distinct advance ratios, comma separated (got {text!r})")
     return out
 
 
@@ -51,10 +55,12 @@ def add_arguments(p) -> None:
     compiled_option(p)
     case_argument(p, "case file (TOML) with a [trim] table: the rotor as it is")
     p.add_argument("--adjust", default="pitch",
-                   help=f"adjustments, comma separated, from {', '.join(ADJUSTMENTS)} (default pitch)")
+                   help="adjustments, comma separated: pitch (pitch links, +-2 deg), tab (trim tabs, cm0 +-0.02), "
+                        "weight (kg at the rotor's first [[masses]] station, +-1 kg, not below none); default pitch")
     p.add_argument("--conditions", default=None,
                    help="advance ratios balanced together, comma separated (default the case's)")
-    p.add_argument("--points", default=",".join(DEFAULT_POINTS), help="seats (fuselage points), comma separated")
+    p.add_argument("--points", default=",".join(DEFAULT_POINTS),
+                   help=f"seats (fuselage points), comma separated (default {','.join(DEFAULT_POINTS)})")
     p.add_argument("--directions", default="z", help="directions at the seats, comma separated (default z)")
     p.add_argument("--fuselage", default=None, help="fuselage file (default the one the case names)")
     p.add_argument("--refine", type=option(Field(int, "", 0, 20)), default=0,
@@ -74,7 +80,7 @@ class BalanceOutput(JsonResult):
     """The result of ``symrotor balance`` (keys in ``docs/cli.md``)."""
 
     case: str
-    conditions: list
+    mu: list
     outputs: list
     adjustments: dict
     before: list
@@ -91,7 +97,7 @@ class IdentifyOutput(JsonResult):
 
     case: str
     measured: str
-    conditions: list
+    mu: list
     hypotheses: list
 
 
@@ -143,14 +149,17 @@ def run(args, progress: Progress):
     if args.identify:
         mus, measured = _measurements(args.identify, points, directions)
         hyps = identify(case, case.trim, mus, measured, transfer, tuple(points), tuple(directions), progress=progress)
-        return IdentifyOutput(args.case, args.identify, [f"mu {m:g}" for m in mus], [_hypothesis(h) for h in hyps])
+        return IdentifyOutput(args.case, args.identify, mus, [_hypothesis(h) for h in hyps])
     kinds = _names(args.adjust)
     if not kinds or any(k not in ADJUSTMENTS for k in kinds) or len(set(kinds)) != len(kinds):
-        raise InputError("argument", "--adjust", f"give distinct adjustments from {', '.join(ADJUSTMENTS)}")
-    mus = _mus(args.conditions) if args.conditions else [case.mu]
+        raise InputError("argument", "--adjust", f"give distinct adjustments from {', '.join(ADJUSTMENTS)} "
+                                                 f"(got {args.adjust!r})")
+    mus = _mus(args.conditions) if args.conditions is not None else [case.mu]
+    if args.out:  # before the work: a directory that holds other files is refused now, not after it
+        check_output(args.out, Output("directory", members=(*OUT_FILES, *(_case_name(m) for m in mus))), "--out")
     res = balance(case, case.trim, mus, kinds, transfer, tuple(points), tuple(directions), args.refine,
                   progress=progress)
-    out = BalanceOutput(args.case, res.conditions, res.outputs, {k + UNITS[k]: v for k, v in res.adjustments.items()},
+    out = BalanceOutput(args.case, mus, res.outputs, {k + UNITS[k]: v for k, v in res.adjustments.items()},
                         [_complex_list(v) for v in res.before], [_complex_list(v) for v in res.predicted],
                         [_complex_list(v) for v in res.after], res.removed(res.after),
                         {k: {"adjustment" + UNITS[k]: v["adjustment"], "removed": res.removed(v["after"])}
@@ -160,15 +169,20 @@ def run(args, progress: Progress):
     return out
 
 
+def _case_name(mu: float) -> str:
+    return f"case_mu{mu:g}.toml"
+
+
 def _write(args, res, mus: list[float], out: BalanceOutput) -> dict:
     texts = designed_files(args.case, res.space, res.d, f"Written by symrotor balance from {args.case}: the adjusted "
                                                           "rotor.", args.fuselage)
     case_raw = tomllib.loads(texts.pop("case.toml"))
     writers = {"rotor.toml": texts["rotor.toml"]}
-    for mu in mus:
-        one = dict(case_raw, flight=dict(case_raw["flight"], mu=mu))
-        writers[f"case_mu{mu:g}.toml"] = toml_text(one, f"Written by symrotor balance from {args.case}: the adjusted "
-                                                         f"rotor at mu = {mu:g}.")
+    for mu, controls in zip(mus, res.controls_deg):
+        one = dict(case_raw, flight=dict(case_raw["flight"], mu=mu),
+                   controls={f"{k}_deg": v for k, v in controls.items()})
+        writers[_case_name(mu)] = toml_text(one, f"Written by symrotor balance from {args.case}: the adjusted rotor "
+                                                 f"at mu = {mu:g}, with the controls it is trimmed to.")
     writers["result.json"] = json.dumps(out.to_json(), indent=1) + "\n"
     return write_file_set(args.out, {n: (lambda t: lambda path: path.write_text(t, encoding="utf-8"))(t)
                                      for n, t in writers.items()}, {"command": "balance", "case": args.case})
@@ -176,23 +190,24 @@ def _write(args, res, mus: list[float], out: BalanceOutput) -> dict:
 
 def show(out) -> None:
     if isinstance(out, IdentifyOutput):
-        print(f"{out.case}: 1/rev measurements of {out.measured} at {', '.join(out.conditions)}")
+        print(f"{out.case}: 1/rev measurements of {out.measured} at mu = {', '.join(f'{m:g}' for m in out.mu)}")
         for h in out.hypotheses[:6]:
             error = h.get("error_deg", h.get("error_relative"))
             unit = "deg" if h["kind"] == "pitch" else "(relative)"
             note = "" if h["converged"] else "  (linear fit)" if not h["nonlinear_fit"] else "  (fit did not converge)"
             print(f"  blade {h['blade']} {h['kind']:10s} error {error:+.5g} {unit}  residual {h['residual']:.2e}{note}")
         return
-    print(f"{out.case}: balanced at {', '.join(out.conditions)} on {', '.join(out.outputs)}")
+    print(f"{out.case}: balanced at mu = {', '.join(f'{m:g}' for m in out.mu)} on {', '.join(out.outputs)} "
+          "(1/rev amplitudes in that order; removed: the share of their r.m.s.)")
     for key, values in out.adjustments.items():
         kind, unit = key.split("_", 1)
         print(f"  {kind:6s} " + "  ".join(f"blade {b + 1} {v:+.4f}" for b, v in enumerate(values)) + f" {unit}")
-    for c, cond in enumerate(out.conditions):
-        before = ", ".join(f"{v['amplitude_g']:.4f}" for v in out.before[c])
-        after = ", ".join(f"{v['amplitude_g']:.4f}" for v in out.after[c])
-        print(f"  {cond}: 1/rev {before} g -> {after} g ({100 * out.removed[c]:.0f} % removed)")
+    for c, mu in enumerate(out.mu):
+        before, predicted, after = (", ".join(f"{v['amplitude_g']:.4f}" for v in block[c])
+                                    for block in (out.before, out.predicted, out.after))
+        print(f"  mu {mu:g}: 1/rev {before} g -> {after} g (predicted {predicted}; {100 * out.removed[c]:.0f} % removed)")
     if len(out.by_kind) > 1:
         for kind, v in out.by_kind.items():
-            print(f"  {kind} alone removes " + ", ".join(f"{100 * r:.0f} %" for r in v["removed"]))
+            print(f"  {kind} alone removes " + ", ".join(f"{100 * r:.0f} % at mu {m:g}" for r, m in zip(v["removed"], out.mu)))
     for name, path in out.files.items():
         print(f"wrote {path}")

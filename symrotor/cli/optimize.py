@@ -17,16 +17,18 @@ NAME = "optimize"
 HELP = "design optimisation of the blades (IPOPT, exact gradients): less N/rev cabin vibration, trim held"
 
 #: The output options, checked before the work starts (a set of files replaced as a whole).
-OUTPUTS = {"out": Output("directory", members=("rotor.toml", "case.toml", "result.json"))}
+OUTPUTS = {"out": Output("directory", members=("rotor.toml", "case.toml", "result.json", "manifest.json"))}
 
 
 def add_arguments(p) -> None:
     compiled_option(p)
     case_argument(p, "case file (TOML) with a [trim] table and optionally a [design] table")
     p.add_argument("--objective", choices=("cabin", "hub"), default=None,
-                   help="cabin: N/rev seat accelerations (default); hub: N/rev hub loads (default the case's)")
+                   help="cabin: the N/rev seat accelerations; hub: the N/rev hub loads (default the case's [design] "
+                        "objective, else cabin)")
     p.add_argument("--harmonic", type=option(Field(int, "", 1, 20)), default=None,
-                   help="the rotor harmonic n of the objective (default the case's [design], else the blade count)")
+                   help="the rotor harmonic n of the objective, 1 .. H - 1 (default the case's [design], else the "
+                        "blade count)")
     p.add_argument("--fuselage", default=None, help="fuselage file (default the one the case names)")
     p.add_argument("--max-iter", type=option(Field(int, "", 1, 10000)), default=MAX_ITER,
                    help=f"IPOPT iteration cap (default {MAX_ITER})")
@@ -78,8 +80,9 @@ def run(args, progress: Progress) -> OptimizeOutput:
     if args.harmonic:
         goal = type(goal)(**{**vars(goal), "harmonic": args.harmonic})
     if not 1 <= goal.harmonic < case.harmonics:
-        raise InputError(args.case, "design.harmonic",
-                         f"must be in [1, {case.harmonics - 1}] (below the case's harmonics H = {case.harmonics})")
+        source, field = ("argument", "--harmonic") if args.harmonic else (args.case, "design.harmonic")
+        raise InputError(source, field, f"must be in [1, {case.harmonics - 1}] (below the case's harmonics "
+                                        f"H = {case.harmonics}; got {goal.harmonic})")
     transfer = None
     if goal.objective == "cabin":
         try:
@@ -97,7 +100,7 @@ def run(args, progress: Progress) -> OptimizeOutput:
         state = ("the optimised design" if res.success else
                  f"the best point of an optimisation that did not converge (IPOPT {res.status})")
         texts = designed_files(args.case, space, res.d, f"Written by symrotor optimize from {args.case}: {state}.",
-                               args.fuselage)
+                               args.fuselage, res.final.controls_deg)
         summary = OptimizeOutput.of(args.case, goal, res, {}).to_json()
 
         def writer(text):
@@ -116,11 +119,14 @@ def _design_line(point: dict) -> str:
 def show(out: OptimizeOutput) -> None:
     print(f"{out.case}: {out.objective} objective at {out.harmonic}/rev, IPOPT {out.status} after {out.iterations} "
           f"iterations, {out.solve_time_s:.1f} s (+ {out.build_time_s:.1f} s build), violation {out.constraint_violation:.1e}")
-    print(f"objective x {out.objective_ratio:.4f} of the initial design")
+    unit = "m/s^2" if out.objective == "cabin" else "N (moments over R)"
+    print(f"objective (sum of squared {out.harmonic}/rev amplitudes): final / initial = {out.objective_ratio:.3g}")
     for label, point in (("initial", out.initial), ("final", out.final)):
         amps = ", ".join(f"{k} {v:.4g}" for k, v in point["amplitudes"].items())
+        ctrl = ", ".join(f"{k} {v:.3f}" for k, v in point["controls_deg"].items())
         print(f"{label:8s} {_design_line(point)}")
-        print(f"         amplitudes {amps}; blade mass {point['mass_kg'][0]:.3f} kg")
-        print("         frequencies/rev " + " ".join(f"{f:.3f}" for f in point["frequencies"][0]))
+        print(f"         {out.harmonic}/rev amplitudes, {unit}: {amps}")
+        print(f"         trimmed controls {ctrl} deg; blade 1 mass {point['mass_kg'][0]:.3f} kg")
+        print("         blade 1 frequencies, per rev: " + " ".join(f"{f:.3f}" for f in point["frequencies"][0]))
     for name, path in out.files.items():
         print(f"wrote {path}")
