@@ -18,8 +18,10 @@ The cache lives in ``$SYMROTOR_CACHE``, else ``$XDG_CACHE_HOME/symrotor``, else
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
+import platform
 import shutil
 import signal
 import subprocess
@@ -39,10 +41,24 @@ class SymrotorWarning(UserWarning):
     """Something the user should know that does not stop the work (the CLI prints one line)."""
 
 
-#: Optimisation flag: -O1 runs the generated blade Functions about 2.5 times faster than -O0
+#: Optimisation flags: -O1 runs the generated blade Functions about 2.5 times faster than -O0
 #: and 20 times faster than CasADi's virtual machine, and compiles each in 5-35 s
-#: (studies/benchmarks/trim_benchmark.py, march_benchmark.py).
-FLAGS = ("-O1", "-fPIC", "-shared")
+#: (studies/benchmarks/trim_benchmark.py, march_benchmark.py); -march=native (the vector
+#: instructions of the processor at hand) makes the residual 16 % faster again, so the cache
+#: key names the processor (:func:`_processor`).
+FLAGS = ("-O1", "-march=native", "-fPIC", "-shared")
+
+
+@functools.lru_cache(maxsize=1)
+def _processor() -> str:
+    """What ``-march=native`` compiles for: the CPU model and its feature flags (part of
+    every cache key, so that a cache shared with another processor is not used there)."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return platform.processor() or platform.machine()
+    lines = [line for line in text.splitlines() if line.startswith(("model name", "flags", "Features", "CPU part"))]
+    return hashlib.sha256("\n".join(sorted(set(lines))).encode()).hexdigest()[:16] + platform.machine()
 _warned = False
 _compile_override: bool | None = None
 
@@ -113,7 +129,7 @@ def source_fingerprint() -> str:
 def cache_key(*parts: object) -> str:
     """A short hash of ``parts`` together with the CasADi version, flags and sources."""
     h = hashlib.sha256()
-    for part in (ca.__version__, FLAGS, source_fingerprint(), *parts):
+    for part in (ca.__version__, FLAGS, _processor(), source_fingerprint(), *parts):
         h.update(repr(part).encode())
     return h.hexdigest()[:20]
 
