@@ -208,6 +208,10 @@ _controller: list = []
 def _blas() -> ThreadpoolController:
     """The process's BLAS libraries, found once (a new search each case costs 10 ms)."""
     if not _controller:
+        # SciPy brings its own OpenBLAS, loaded on the first import of scipy.linalg: a search
+        # before that would leave it on two threads in this process (and a case's last bits
+        # would then depend on whether it ran here or in a worker started with one thread).
+        import scipy.linalg  # noqa: F401
         _controller.append(ThreadpoolController())
     return _controller[0]
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import os
 import signal
 import subprocess
@@ -82,6 +83,40 @@ def _table(path: Path) -> list[dict]:
     for row in rows:
         row.pop("wall_time_s")
     return rows
+
+
+#: Round-off of a case run in another process (one worker, two, a Dask worker): seen on CI
+#: under load, the last bits of every number differ (the inflow by 1e-16, the mean torque by
+#: 1e-15, a 0.13 N 4/rev thrust of a 2e4 N rotor by 8e-12 N); relative to the row's largest
+#: hub load for the harmonics, to the value itself for the rest.
+ROUNDOFF = 1e-12
+
+
+def _same_rows(a: list[dict], b: list[dict]) -> bool:
+    """Tables of the same cases computed in different processes: every cell equal to the
+    round-off of its row (:data:`ROUNDOFF`); a phase to the round-off of its harmonic."""
+    if len(a) != len(b) or any(ra.keys() != rb.keys() for ra, rb in zip(a, b)):
+        return False
+    for ra, rb in zip(a, b):
+        scale = max((abs(float(v)) for k, v in ra.items() if k.startswith("hub_") and k.endswith("_amp") and v),
+                    default=0.0)
+        for key in ra:
+            if ra[key] == rb[key]:
+                continue
+            try:
+                x, y = float(ra[key]), float(rb[key])
+            except ValueError:
+                return False
+            if key.startswith("hub_") and key.endswith("_amp"):
+                ok = abs(x - y) <= ROUNDOFF * scale
+            elif key.startswith("hub_") and key.endswith("_phase_deg"):
+                amp = float(ra[key[:-len("_phase_deg")] + "_amp"])
+                ok = abs((x - y + 180) % 360 - 180) <= math.degrees(ROUNDOFF * scale / max(amp, 1e-300))
+            else:
+                ok = abs(x - y) <= ROUNDOFF * max(abs(x), abs(y))
+            if not ok:
+                return False
+    return True
 
 
 # -- the sweep file ----------------------------------------------------------------------------
@@ -205,7 +240,7 @@ def test_one_and_two_workers_give_the_same_table_and_a_rerun_runs_nothing(files,
     r2 = cli("sweep", path, "--out", two, "--no-compiled", "--workers", "2", "--json")
     assert r2.returncode == 0, r2.stderr
     rows = _table(one / "results.csv")
-    assert rows == _table(two / "results.csv") and len(rows) == 4
+    assert _same_rows(rows, _table(two / "results.csv")) and len(rows) == 4
     assert [float(r["flight.mu"]) for r in rows] == [0.05, 0.05, 0.15, 0.15]
     assert all(r["converged"] == "True" and float(r["CT"]) > 0 for r in rows)
     pids = {json.loads(p.read_text())["pid"] for p in (two / CASES).glob("*.json")}
@@ -325,7 +360,7 @@ def test_killed_by_pid_then_resumed_gives_the_same_table_without_running_a_case_
     assert len(files_now) == 10 and all(files_now[k] == v for k, v in kept.items())  # none written twice
     whole = files / f"whole{workers}"
     subprocess.run(command[:-3] + ["--out", str(whole)], env=env, check=True, capture_output=True, timeout=120)
-    assert _table(out / "results.csv") == _table(whole / "results.csv")
+    assert _same_rows(_table(out / "results.csv"), _table(whole / "results.csv"))
 
 
 def test_the_parquet_table_holds_the_csv_rows(files, cli):
@@ -370,7 +405,7 @@ def test_a_dask_local_cluster_gives_the_table_of_local_processes_row_for_row(fil
     s2 = json.loads(r2.stdout)
     assert (s2["cases"], s2["ran"], s2["failed"], s2["workers"], s2["scheduler"]) == (4, 4, 0, 2, "local:2")
     rows = _table(dask / "results.csv")
-    assert rows == _table(local / "results.csv") and len(rows) == 4  # every column, to the last digit
+    assert _same_rows(rows, _table(local / "results.csv")) and len(rows) == 4  # every column, residues to round-off
     assert sorted(p.name for p in (dask / CASES).iterdir()) == sorted(p.name for p in (local / CASES).iterdir())
     pids = {json.loads(p.read_text())["pid"] for p in (dask / CASES).glob("*.json")}
     assert os.getpid() not in pids and len(pids) == 2  # the cluster's two workers ran them
