@@ -93,7 +93,8 @@ class Condition:
         self._x = None
 
     def at(self, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Complex 1/rev accelerations (m/s^2) at the design ``d`` and their derivative (n_out, n_d)."""
+        """Complex 1/rev accelerations (m/s^2, fuselage axes x aft, y to the advancing side, z up;
+        phase of blade 1's azimuth) at the design ``d`` and their derivative (n_out, n_d)."""
         self._x = self.outputs.solve(self.case.mu, d, self._x)
         y, dy = self.outputs.at(self._x, self.case.mu, d)
         k = self.n_out

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from functools import cached_property
 
 import casadi as ca
 import numpy as np
@@ -117,6 +118,13 @@ class OptimizationProblem:
         self.amplitudes = ca.Function("design_amplitudes", [sym["x"], sym["mu"], sym["d"]],
                                       [ca.sqrt(self.amplitude_sq)], ["x", "mu", "d"], ["amplitude"])
         self.trim_equations = self.trim.equations
+
+    @cached_property
+    def trimmed_objective(self) -> TrimmedOutputs:
+        """The objective with the trim held, and its exact gradient in ``d`` (built once: its
+        Jacobian Functions, and the last Jacobian its chord-Newton re-trims reuse)."""
+        sym = self.trim.symbols
+        return TrimmedOutputs(self.trim, self.objective(sym["x"], sym["mu"], sym["d"]))
 
     # -- objective -----------------------------------------------------------------
     def _amplitudes(self, transfer: CabinTransfer | None) -> tuple[list[str], ca.MX]:
@@ -366,8 +374,7 @@ def reduced_gradient(problem: OptimizationProblem, d: np.ndarray, x_start: np.nd
     x : numpy.ndarray
         The trim solution at ``d``.
     """
-    sym = problem.trim.symbols
-    trimmed = TrimmedOutputs(problem.trim, problem.objective(sym["x"], sym["mu"], sym["d"]))
+    trimmed = problem.trimmed_objective
     x = trimmed.solve(problem.case.mu, d, x_start)
     j, grad = trimmed.at(x, problem.case.mu, d)
     return float(j.item()), grad.ravel(), x

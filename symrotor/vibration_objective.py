@@ -42,8 +42,11 @@ def hub_harmonic(problem, n: int) -> tuple[ca.MX, ca.MX]:
     Returns
     -------
     re, im : casadi.MX
-        (6,) each, N and N m, in the convention of :mod:`symrotor.harmonics` (blade 1's
-        azimuth, ``F(psi) = sum Re(F_n exp(i n psi))``).
+        (6,) each, N and N m: the loads the rotor exerts on the hub, hub frame H (x aft, y to
+        the advancing side, z up the shaft), moments about the hub centre, ``-Q`` the moment
+        about z (the order of the fuselage hub node's DOFs, :func:`symrotor.cabin.hub_load_vector`);
+        in the convention of :mod:`symrotor.harmonics` (blade 1's azimuth over the tail at
+        psi = 0, ``F(psi) = sum Re(F_n exp(i n psi))``).
     """
     rotor, h = problem.case.rotor, problem.h
     if not 1 <= n < h:
@@ -75,7 +78,9 @@ def seat_accelerations(transfer: CabinTransfer, omega: float, n: int, hub: tuple
     Returns
     -------
     re, im : casadi.MX
-        One entry per output of ``transfer``, m/s^2.
+        One entry per output of ``transfer``: the translation of a fuselage point along the
+        fuselage axes x (aft), y (to the advancing side), z (up), m/s^2, in the phase
+        convention of the hub loads.
     """
     acc = np.asarray(transfer.accelerance(np.array([n * omega])))[0]  # (n_outputs, 6)
     ar, ai = ca.DM(acc.real), ca.DM(acc.imag)

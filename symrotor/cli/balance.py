@@ -6,12 +6,13 @@ from __future__ import annotations
 import json
 import math
 import tomllib
+import warnings
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..balance import ADJUSTMENTS, balance, identify
-from ..cabin_vibration import DEFAULT_POINTS, airframe
+from ..cabin_vibration import DEFAULT_POINTS, airframe, compiled_route
 from ..cases import FLIGHT_FIELDS, load_case
 from ..conventions import G0
 from ..design import designed_files
@@ -52,7 +53,8 @@ def _mus(text: str) -> list[float]:
 
 
 def add_arguments(p) -> None:
-    compiled_option(p)
+    compiled_option(p, "compiled code when it is already cached for the blade model, else CasADi's virtual "
+                       "machine at once; --compiled builds it")
     case_argument(p, "case file (TOML) with a [trim] table: the rotor as it is")
     p.add_argument("--adjust", default="pitch",
                    help="adjustments, comma separated: pitch (pitch links, +-2 deg), tab (trim tabs, cm0 +-0.02), "
@@ -146,9 +148,13 @@ def run(args, progress: Progress):
         if d not in DIRECTIONS:
             raise InputError("argument", "--directions", f"unknown direction {d!r}; allowed: x, y, z")
     transfer = airframe(args.fuselage, case, points).transfer
+    use, note = compiled_route(case, args.compiled)  # as `symrotor vibration`: no compile wait by default
+    if note:
+        warnings.warn(note, stacklevel=2)
     if args.identify:
         mus, measured = _measurements(args.identify, points, directions)
-        hyps = identify(case, case.trim, mus, measured, transfer, tuple(points), tuple(directions), progress=progress)
+        hyps = identify(case, case.trim, mus, measured, transfer, tuple(points), tuple(directions), compiled=use,
+                        progress=progress)
         return IdentifyOutput(args.case, args.identify, mus, [_hypothesis(h) for h in hyps])
     kinds = _names(args.adjust)
     if not kinds or any(k not in ADJUSTMENTS for k in kinds) or len(set(kinds)) != len(kinds):
@@ -158,7 +164,7 @@ def run(args, progress: Progress):
     if args.out:  # before the work: a directory that holds other files is refused now, not after it
         check_output(args.out, Output("directory", members=(*OUT_FILES, *(_case_name(m) for m in mus))), "--out")
     res = balance(case, case.trim, mus, kinds, transfer, tuple(points), tuple(directions), args.refine,
-                  progress=progress)
+                  compiled=use, progress=progress)
     out = BalanceOutput(args.case, mus, res.outputs, {k + UNITS[k]: v for k, v in res.adjustments.items()},
                         [_complex_list(v) for v in res.before], [_complex_list(v) for v in res.predicted],
                         [_complex_list(v) for v in res.after], res.removed(res.after),

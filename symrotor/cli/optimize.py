@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import json
+import warnings
 from dataclasses import dataclass
 
-from ..cabin_vibration import DEFAULT_POINTS, airframe
+from ..cabin_vibration import DEFAULT_POINTS, airframe, compiled_route
 from ..cases import load_case
 from ..design import load_design, designed_files
 from ..errors import InputError
@@ -21,7 +22,8 @@ OUTPUTS = {"out": Output("directory", members=("rotor.toml", "case.toml", "resul
 
 
 def add_arguments(p) -> None:
-    compiled_option(p)
+    compiled_option(p, "compiled code when it is already cached for the blade model, else CasADi's virtual "
+                       "machine at once; --compiled builds it")
     case_argument(p, "case file (TOML) with a [trim] table and optionally a [design] table")
     p.add_argument("--objective", choices=("cabin", "hub"), default=None,
                    help="cabin: the N/rev seat accelerations; hub: the N/rev hub loads (default the case's [design] "
@@ -91,8 +93,11 @@ def run(args, progress: Progress) -> OptimizeOutput:
             if exc.field != "--points":
                 raise
             raise InputError(args.case, "design.points", exc.problem) from None
+    use, note = compiled_route(case, args.compiled)  # as `symrotor vibration`: no compile wait by default
+    if note:
+        warnings.warn(note, stacklevel=2)
     progress.stage("building the trim NLP with the design variables")
-    problem = OptimizationProblem(case, case.trim, space, goal, transfer, announce=progress.stage,
+    problem = OptimizationProblem(case, case.trim, space, goal, transfer, compiled=use, announce=progress.stage,
                                   max_iter=args.max_iter)
     res = optimise(problem, progress)
     files = {}
